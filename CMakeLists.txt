@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.20)
+project(isph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ISPH_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(ISPH_BUILD_BENCH "Build the micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Warnings on for everything we compile; third-party headers come in as SYSTEM.
+add_library(isph_warnings INTERFACE)
+target_compile_options(isph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+
+# Built-in cases: each cases/NAME/case.toml is compiled into the library so that
+# `isph show NAME` prints exactly the file that ships in the repository.
+file(GLOB ISPH_CASE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*/case.toml)
+set(ISPH_BUILTIN_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_cases.cpp)
+add_custom_command(
+  OUTPUT ${ISPH_BUILTIN_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ISPH_BUILTIN_CPP} -DCASES_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cases
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_cases.cmake
+  DEPENDS ${ISPH_CASE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_cases.cmake
+  COMMENT "Embedding built-in case files")
+
+file(GLOB_RECURSE ISPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(isph ${ISPH_SOURCES} ${ISPH_BUILTIN_CPP})
+add_library(isph::isph ALIAS isph)
+target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TOMLPP
+  PRIVATE PkgConfig::CAIRO isph_warnings)
+target_compile_definitions(isph PUBLIC EIGEN_DONT_PARALLELIZE)
+
+add_executable(isph_cli apps/isph/main.cpp)
+set_target_properties(isph_cli PROPERTIES OUTPUT_NAME isph)
+target_link_libraries(isph_cli PRIVATE isph::isph CLI11::CLI11 isph_warnings)
+
+if(ISPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ISPH_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

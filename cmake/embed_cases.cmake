@@ -1,0 +1,13 @@
+# Writes a C++ source that holds every cases/NAME/case.toml as a string.
+file(GLOB case_files ${CASES_DIR}/*/case.toml)
+list(SORT case_files)
+set(body "// Generated from cases/*/case.toml by cmake/embed_cases.cmake. Do not edit.\n#include \"isph/io/builtin_cases.hpp\"\nnamespace isph::io {\nconst std::vector<BuiltinCase>& builtin_cases() {\n  static const std::vector<BuiltinCase> cases = {\n")
+foreach(f ${case_files})
+  get_filename_component(dir ${f} DIRECTORY)
+  get_filename_component(name ${dir} NAME)
+  file(READ ${f} text)
+  set(body "${body}    {\"${name}\", R\"isphcase(${text})isphcase\"},\n")
+endforeach()
+set(body "${body}  };\n  return cases;\n}\n}  // namespace isph::io\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)

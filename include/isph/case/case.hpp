@@ -1,0 +1,51 @@
+#pragma once
+// A case: the schema of every setting a case file may hold, and the translation of the
+// resolved settings into a ready-to-run simulation (particles, bodies, scheme
+// settings, output plan). Physics stays in the library; the case only chooses it.
+#include <string>
+#include <vector>
+
+#include "isph/geometry/scenes.hpp"
+#include "isph/io/parameters.hpp"
+#include "isph/scheme/settings.hpp"
+
+namespace isph {
+
+/// The schema of a case file: every setting, its default (the paper's value), range
+/// and documentation.
+const io::Schema& case_schema();
+
+/// When to write frames and pictures.
+struct OutputPlan {
+  Real frame_interval = 0.1;        ///< [s]
+  std::vector<Real> picture_times;  ///< times of the turn-angle frames (alpha = k pi/4)
+  std::vector<std::string> picture_names;
+  bool pictures = true;
+  int picture_width = 1000;
+};
+
+/// Everything needed to run a case.
+struct CaseSetup {
+  std::string name;
+  std::string geometry;
+  geometry::Scene scene;
+  SchemeSettings scheme;
+  Real end_time = 1.0;
+  int max_failed_solves = 5;
+  OutputPlan output;
+  /// The tank's turning law (revolving tank); fixed otherwise. Gives the turn angle alpha.
+  MotionLaw turn;
+};
+
+/// Builds a case from resolved parameters. Throws isph::InputError for combinations
+/// that are each valid but not together (a spacing too coarse for the tank, too many
+/// particles for the memory).
+CaseSetup build_case(const io::Parameters& params);
+
+/// Reads a case: NAME of a built-in case or a path to a case file, with overrides.
+io::Parameters load_case(const std::string& name_or_path, const std::vector<std::string>& overrides);
+
+/// The turn angle alpha (clockwise positive for a clockwise turn) at time t.
+Real turn_angle(const MotionLaw& turn, Real t);
+
+}  // namespace isph

@@ -1,0 +1,32 @@
+#pragma once
+// Basic numeric types shared by every part of the solver.
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+
+namespace isph {
+
+using Real = double;
+using Index = std::int64_t;
+
+/// A spatial vector; the dimension D is a template parameter everywhere so that
+/// 3D is an instantiation, not a rewrite.
+template <int D>
+using Vec = Eigen::Matrix<Real, D, 1>;
+
+using Vec2 = Vec<2>;
+using Vec3 = Vec<3>;
+
+inline constexpr Real pi = std::numbers::pi_v<Real>;
+
+/// z-component of the 2D cross product (a x b).
+inline Real cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Counter-clockwise rotation of a 2D vector by angle theta.
+inline Vec2 rotate(const Vec2& v, Real theta) {
+  const Real c = std::cos(theta), s = std::sin(theta);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+}  // namespace isph

@@ -1,0 +1,79 @@
+#pragma once
+// The geometries of the built-in cases, assembled from the wall and fluid generators:
+// particles, bodies with their motion laws, outlines for pictures, and the container
+// region used to check that no fluid particle has left it.
+#include <string>
+#include <vector>
+
+#include "isph/boundary/motion.hpp"
+#include "isph/geometry/fill.hpp"
+#include "isph/geometry/wall_chain.hpp"
+#include "isph/particles/particles.hpp"
+
+namespace isph::geometry {
+
+/// The region the fluid must stay in, carried by a motion law (identity when fixed).
+struct Container {
+  enum class Kind { sector, box };
+  Kind kind = Kind::box;
+  AnnularSector sector;
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+  MotionLaw motion;
+
+  /// True if x (at time t) lies inside the container's walls (on a wall line counts as inside).
+  [[nodiscard]] bool contains(const Vec2& x, Real t) const;
+  /// Maps x at time t into the container's own frame (its position at t = 0).
+  [[nodiscard]] Vec2 to_container_frame(const Vec2& x, Real t) const;
+};
+
+/// A polyline drawn in pictures; it moves with `body` (-1: fixed in space).
+struct Outline {
+  std::vector<Vec2> points;
+  int body = -1;
+  bool closed = false;
+};
+
+struct Scene {
+  Particles<2> particles;
+  std::vector<Body> bodies;
+  std::vector<Outline> outlines;
+  Container container;
+  std::array<Real, 4> view{-1, 1, -1, 1};  ///< xmin, xmax, ymin, ymax for pictures
+};
+
+/// The paper's model (sections 3 and 5, as pinned in the specification): a stationary
+/// barrel of radius R about the origin and an annular-sector tank of depth Rr and
+/// opening angle phi turning about it, half filled.
+struct RevolvingTankSpec {
+  Real barrel_radius = 0.1;
+  Real tank_depth = 0.05;
+  Real opening_angle = 1.0;
+  Real start_angle = pi;  ///< direction of the tank's mid-line at t = 0 (9 o'clock)
+  Real fill_fraction = 0.5;
+  Real omega = -1.5;      ///< counter-clockwise positive; the paper turns clockwise
+  Real ramp_time = 0.0;
+  bool rotating_frame = false;  ///< solve in the frame turning with the tank
+  Real rho0 = 1260.0;
+  Real dx = 0.001;
+  int dummy_layers = 4;
+};
+
+Scene revolving_tank(const RevolvingTankSpec& spec);
+
+/// An open-topped rectangular tank with a block of fluid in its lower left corner
+/// (a tank at rest when the block fills the width; a dam break otherwise).
+struct RectangularTankSpec {
+  Real width = 0.1, height = 0.1;
+  Real fill_width = 0.1, fill_height = 0.05;
+  Real rho0 = 1000.0;
+  Real dx = 0.0025;
+  int dummy_layers = 4;
+};
+
+Scene rectangular_tank(const RectangularTankSpec& spec);
+
+/// Body index of the tank and the barrel in revolving_tank().
+inline constexpr int tank_body = 0;
+inline constexpr int barrel_body = 1;
+
+}  // namespace isph::geometry

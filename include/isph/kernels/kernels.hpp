@@ -1,0 +1,102 @@
+#pragma once
+// Smoothing kernels: small value types with h as data, support radius 2h.
+// A hot loop is templated on the kernel type, so the kernel is chosen once when the
+// simulation is built and every call inlines (no virtual call per pair).
+#include <cmath>
+#include <string_view>
+#include <variant>
+
+#include "isph/core/types.hpp"
+
+namespace isph {
+
+/// The cubic spline in the form used by Shao & Lo (2003) (Monaghan's M4), paper
+/// section 2.3: W = sigma_D / h^D * { 1 - 3/2 q^2 + 3/4 q^3  (0 <= q < 1),
+/// 1/4 (2 - q)^3  (1 <= q < 2), 0 }, q = r/h, sigma = 2/3, 10/(7 pi), 1/pi.
+template <int D>
+struct CubicSpline {
+  Real h;
+
+  static constexpr Real support_factor = 2.0;
+  [[nodiscard]] static constexpr Real sigma() {
+    if constexpr (D == 1) return 2.0 / 3.0;
+    if constexpr (D == 2) return 10.0 / (7.0 * pi);
+    return 1.0 / pi;
+  }
+  [[nodiscard]] Real support() const { return support_factor * h; }
+  [[nodiscard]] Real norm() const { return sigma() / std::pow(h, D); }
+
+  [[nodiscard]] Real W(Real r) const {
+    const Real q = r / h;
+    if (q < 1.0) return norm() * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) {
+      const Real a = 2.0 - q;
+      return norm() * 0.25 * a * a * a;
+    }
+    return 0.0;
+  }
+  /// dW/dr (non-positive).
+  [[nodiscard]] Real dW(Real r) const {
+    const Real q = r / h;
+    if (q < 1.0) return norm() / h * (-3.0 * q + 2.25 * q * q);
+    if (q < 2.0) {
+      const Real a = 2.0 - q;
+      return -norm() / h * 0.75 * a * a;
+    }
+    return 0.0;
+  }
+};
+
+/// Wendland C2 (Wendland 1995) scaled to support 2h:
+/// W = sigma_D / h^D (1 - q/2)^4 (2q + 1), sigma = 7/(4 pi) in 2D, 21/(16 pi) in 3D.
+template <int D>
+struct WendlandC2 {
+  static_assert(D == 2 || D == 3, "Wendland C2 is defined here for 2D and 3D");
+  Real h;
+
+  static constexpr Real support_factor = 2.0;
+  [[nodiscard]] static constexpr Real sigma() {
+    if constexpr (D == 2) return 7.0 / (4.0 * pi);
+    return 21.0 / (16.0 * pi);
+  }
+  [[nodiscard]] Real support() const { return support_factor * h; }
+  [[nodiscard]] Real norm() const { return sigma() / std::pow(h, D); }
+
+  [[nodiscard]] Real W(Real r) const {
+    const Real q = r / h;
+    if (q >= 2.0) return 0.0;
+    const Real a = 1.0 - 0.5 * q;
+    return norm() * a * a * a * a * (2.0 * q + 1.0);
+  }
+  [[nodiscard]] Real dW(Real r) const {
+    const Real q = r / h;
+    if (q >= 2.0) return 0.0;
+    const Real a = 1.0 - 0.5 * q;
+    return norm() / h * (-5.0 * q) * a * a * a;
+  }
+};
+
+/// grad_i W(r_i - r_j) = dW/dr * r_ij / |r_ij|; zero at r = 0.
+template <class K, int D>
+[[nodiscard]] inline Vec<D> grad_W(const K& k, const Vec<D>& rij, Real r) {
+  if (r <= 0.0) return Vec<D>::Zero();
+  return (k.dW(r) / r) * rij;
+}
+
+enum class KernelType { cubic_spline, wendland_c2 };
+
+inline KernelType kernel_from_name(std::string_view s) {
+  if (s == "wendland-c2") return KernelType::wendland_c2;
+  return KernelType::cubic_spline;
+}
+
+template <int D>
+using AnyKernel = std::variant<CubicSpline<D>, WendlandC2<D>>;
+
+template <int D>
+AnyKernel<D> make_kernel(KernelType t, Real h) {
+  if (t == KernelType::wendland_c2) return WendlandC2<D>{h};
+  return CubicSpline<D>{h};
+}
+
+}  // namespace isph

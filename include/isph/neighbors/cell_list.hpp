@@ -1,0 +1,55 @@
+#pragma once
+// Cell-linked-list neighbour search. It sees positions and a radius, nothing else,
+// and returns each particle's neighbours in CSR form. The order of the neighbours is
+// fixed (cells in stencil order, particles in index order), so every sum over them
+// gives the same result for any number of threads.
+#include <cstdint>
+#include <vector>
+
+#include "isph/core/types.hpp"
+
+namespace isph {
+
+/// Neighbours of particle i: indices[offsets[i] .. offsets[i+1]), excluding i itself.
+struct NeighborList {
+  std::vector<std::int64_t> offsets;
+  std::vector<std::int32_t> indices;
+
+  [[nodiscard]] std::size_t particles() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  [[nodiscard]] std::int64_t begin(std::size_t i) const { return offsets[i]; }
+  [[nodiscard]] std::int64_t end(std::size_t i) const { return offsets[i + 1]; }
+  [[nodiscard]] std::size_t pairs() const { return indices.size(); }
+};
+
+/// Uniform grid of square (cubic) cells of side >= radius over the bounding box.
+template <int D>
+class CellList {
+ public:
+  /// Bins the positions. The grid is rebuilt from scratch each call; its storage is
+  /// reused, so a time loop does not allocate once the sizes have settled.
+  void build(const std::vector<Vec<D>>& x, Real radius);
+
+  /// All pairs closer than `radius` (strictly), for every particle.
+  void neighbors(const std::vector<Vec<D>>& x, NeighborList& out) const;
+
+  [[nodiscard]] Real radius() const { return radius_; }
+  [[nodiscard]] std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+
+ private:
+  [[nodiscard]] std::int64_t cell_of(const Vec<D>& p) const;
+  template <class F>
+  void for_each_candidate(const Vec<D>& p, F&& f) const;
+
+  Real radius_ = 0.0;
+  Vec<D> origin_ = Vec<D>::Zero();
+  Eigen::Matrix<std::int64_t, D, 1> dims_ = Eigen::Matrix<std::int64_t, D, 1>::Ones();
+  std::vector<std::int64_t> cell_start_;  ///< CSR over cells
+  std::vector<std::int32_t> sorted_;      ///< particle indices sorted by cell (stable)
+  std::vector<std::int64_t> particle_cell_;
+};
+
+/// Brute-force reference used by the tests: O(N^2), never used in a simulation.
+template <int D>
+void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out);
+
+}  // namespace isph

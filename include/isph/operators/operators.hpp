@@ -1,0 +1,141 @@
+#pragma once
+// The SPH operators of the paper, one formula each (section 2.3). Every function loops
+// over particles in parallel; each particle sums its own neighbours in the fixed order
+// of the neighbour list, so the result does not depend on the number of threads.
+//
+// `rho` is the density that the operators use: the reference density of an
+// incompressible fluid (default) or the summation density of Eq. 8.
+#include <vector>
+
+#include "isph/kernels/kernels.hpp"
+#include "isph/neighbors/cell_list.hpp"
+
+namespace isph::ops {
+
+/// Eq. 8 with f = rho: rho_i = sum_j m_j W_ij, the particle itself included.
+template <int D, class K>
+void summation_density(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<Real>& m,
+                       const NeighborList& nl, std::vector<Real>& rho_out) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  rho_out.resize(x.size());
+  const Real w0 = kernel.W(0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Real s = m[i] * w0;
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      s += m[j] * kernel.W((x[i] - x[j]).norm());
+    }
+    rho_out[i] = s;
+  }
+}
+
+/// Eq. 8 for any field: the kernel interpolant f_i = sum_j (m_j / rho_j) f_j W_ij.
+template <int D, class K>
+Real interpolate(const K& kernel, const Vec<D>& xi, const std::vector<Vec<D>>& x, const std::vector<Real>& m,
+                 const std::vector<Real>& rho, const std::vector<Real>& f, const std::vector<std::int32_t>& js) {
+  Real s = 0.0;
+  for (auto j : js) s += m[j] / rho[j] * f[j] * kernel.W((xi - x[j]).norm());
+  return s;
+}
+
+/// Eq. 11: div v_i = -(1/rho_i) sum_j m_j (v_i - v_j) . grad_i W_ij. Only the rows
+/// with `want[i]` are computed (the others are left untouched).
+template <int D, class K>
+void velocity_divergence(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<Vec<D>>& v,
+                         const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
+                         const std::vector<std::uint8_t>& want, std::vector<Real>& div_out) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  div_out.resize(x.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Real s = 0.0;
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      const Vec<D> rij = x[i] - x[j];
+      s += m[j] * (v[i] - v[j]).dot(grad_W<K, D>(kernel, rij, rij.norm()));
+    }
+    div_out[i] = -s / rho[i];
+  }
+}
+
+/// Eq. 12 (Morris 1997): ((1/rho) div(mu grad) v)_i
+///   = sum_j m_j (mu_i + mu_j) r_ij . grad_i W_ij / (rho_i rho_j (|r_ij|^2 + 0.01 h^2)) v_ij.
+/// With a uniform dynamic viscosity mu, (mu_i + mu_j) = 2 mu. Accumulates into acc for
+/// the rows with want[i].
+template <int D, class K>
+void viscous_acceleration(const K& kernel, Real mu, const std::vector<Vec<D>>& x, const std::vector<Vec<D>>& v,
+                          const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
+                          const std::vector<std::uint8_t>& want, std::vector<Vec<D>>& acc) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  const Real eta2 = 0.01 * kernel.h * kernel.h;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Vec<D> s = Vec<D>::Zero();
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      const Vec<D> rij = x[i] - x[j];
+      const Real r = rij.norm();
+      const Real f = rij.dot(grad_W<K, D>(kernel, rij, r)) / (r * r + eta2);
+      s += (m[j] * 2.0 * mu * f / (rho[i] * rho[j])) * (v[i] - v[j]);
+    }
+    acc[i] += s;
+  }
+}
+
+/// Eq. 10: (grad p / rho)_i = sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij, with
+/// the Hu & Adams (2009) background pressure p_b added to every pressure (section 2.5).
+/// Rows with want[i] only.
+template <int D, class K>
+void pressure_gradient(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<Real>& p, Real p_background,
+                       const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
+                       const std::vector<std::uint8_t>& want, std::vector<Vec<D>>& out) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  out.resize(x.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Vec<D> s = Vec<D>::Zero();
+    const Real pi_ = (p[i] + p_background) / (rho[i] * rho[i]);
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      const Vec<D> rij = x[i] - x[j];
+      s += (m[j] * (pi_ + (p[j] + p_background) / (rho[j] * rho[j]))) * grad_W<K, D>(kernel, rij, rij.norm());
+    }
+    out[i] = s;
+  }
+}
+
+/// The pair coefficient of the Shao & Lo (2003) Laplacian, Eq. 13:
+///   div((1/rho) grad p)_i = sum_j a_ij (p_i - p_j),
+///   a_ij = m_j 8/(rho_i + rho_j)^2 r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2)   (<= 0).
+template <int D, class K>
+[[nodiscard]] inline Real laplacian_coefficient(const K& kernel, const Vec<D>& rij, Real mj, Real rhoi, Real rhoj) {
+  const Real r = rij.norm();
+  const Real eta2 = 0.01 * kernel.h * kernel.h;
+  const Real sr = rhoi + rhoj;
+  return mj * 8.0 / (sr * sr) * rij.dot(grad_W<K, D>(kernel, rij, r)) / (r * r + eta2);
+}
+
+/// Eq. 13 applied to a field: the Laplacian of f (divided by rho) at the rows with want[i].
+template <int D, class K>
+void laplacian(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<Real>& f, const std::vector<Real>& m,
+               const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& want,
+               std::vector<Real>& out) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  out.resize(x.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Real s = 0.0;
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      s += laplacian_coefficient<D, K>(kernel, x[i] - x[j], m[j], rho[i], rho[j]) * (f[i] - f[j]);
+    }
+    out[i] = s;
+  }
+}
+
+}  // namespace isph::ops

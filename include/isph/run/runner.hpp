@@ -1,0 +1,44 @@
+#pragma once
+// Runs a case to its end time: the time loop, output at the planned times, the
+// diagnostics of every step, a progress line, and the checks that stop a run that
+// has gone wrong.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "isph/case/case.hpp"
+#include "isph/io/parameters.hpp"
+#include "isph/scheme/simulation.hpp"
+
+namespace isph {
+
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< empty: no files written (tests, benchmarks)
+  bool progress = true;           ///< a progress line on stderr
+  Real end_time = -1.0;           ///< < 0: the case's own end time
+  /// Called after every step (tests use it to check invariants at every frame).
+  std::function<void(const Simulation<2>&, const CaseSetup&)> on_step;
+};
+
+struct RunSummary {
+  std::int64_t steps = 0;
+  std::size_t particles = 0;
+  std::size_t fluid = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  StageTimes stages;
+  double output_seconds = 0.0;
+  int max_iterations = 0;
+  double mean_iterations = 0.0;
+  int failed_solves = 0;
+  Real initial_volume = 0.0, final_volume = 0.0;  ///< sum m / rho over the fluid
+};
+
+/// Runs the case. Throws DivergenceError (NaN, a fluid particle outside the
+/// container, too many failed solves) after writing the last state as a frame.
+RunSummary run_case(const CaseSetup& setup, const io::Parameters& params, const RunOptions& options);
+
+/// Fluid volume sum m/rho with the summation density (0 before the first step).
+Real fluid_volume(const Particles<2>& p);
+
+}  // namespace isph

@@ -1,0 +1,51 @@
+#pragma once
+// Every numerical choice of the scheme, as plain data. The case reader fills it from
+// the case file; the defaults are the paper's.
+#include "isph/boundary/motion.hpp"
+#include "isph/kernels/kernels.hpp"
+#include "isph/linalg/solver.hpp"
+
+namespace isph {
+
+/// Right-hand side of the pressure Poisson equation (paper section 2.2; Xu, Stansby &
+/// Laurence 2009): the divergence of the intermediate velocity (the paper's choice),
+/// or the density-invariant form of Shao & Lo (2003).
+enum class SourceTerm { divergence_free, density_invariant };
+
+/// The density the operators Eq. 10-13 use: the reference density of the
+/// incompressible fluid, or the summation density of Eq. 8.
+enum class OperatorDensity { reference, summation };
+
+/// The frame the equations are solved in. In the frame turning with `rotation`,
+/// gravity turns, and the centrifugal, Coriolis and Euler forces are body forces.
+struct FrameSettings {
+  bool rotating = false;
+  MotionLaw rotation;
+  bool centrifugal = true;
+  bool coriolis = true;
+  bool euler = true;
+};
+
+struct SchemeSettings {
+  Real rho0 = 1260.0;   ///< reference density [kg/m^3]
+  Real mu = 0.974;      ///< dynamic viscosity [Pa s]
+  Vec2 gravity{0.0, -9.81};  ///< in the inertial frame [m/s^2]
+  Real dx = 0.001;      ///< particle spacing [m]
+  Real h_over_dx = 1.3;
+  KernelType kernel = KernelType::cubic_spline;
+  SourceTerm source = SourceTerm::divergence_free;
+  OperatorDensity operator_density = OperatorDensity::reference;
+  Real free_surface_threshold = 0.95;  ///< fraction of rho0 below which a particle is on the free surface
+  bool background_pressure = false;    ///< Hu & Adams (2009), section 2.5 (off by default, see docs/numerics.md)
+  linalg::SolverSettings solver;
+  Real cfl = 0.25;            ///< Eq. 14, velocity term
+  Real force_factor = 0.25;   ///< Eq. 14, body-force term
+  Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu
+  Real max_dt = 1.0;          ///< upper bound on the step [s]
+  FrameSettings frame;
+
+  [[nodiscard]] Real h() const { return h_over_dx * dx; }
+  [[nodiscard]] Real nu() const { return mu / rho0; }
+};
+
+}  // namespace isph

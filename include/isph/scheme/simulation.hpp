@@ -1,0 +1,129 @@
+#pragma once
+// The projection ISPH scheme of the paper's section 2 (Cummins & Rudman 1999). The
+// class's methods are the stages of one time step, in the order advance() calls them.
+#include <vector>
+
+#include "isph/boundary/motion.hpp"
+#include "isph/linalg/solver.hpp"
+#include "isph/neighbors/cell_list.hpp"
+#include "isph/particles/particles.hpp"
+#include "isph/scheme/settings.hpp"
+
+namespace isph {
+
+/// What one step did, for diagnostics.
+struct StepReport {
+  Real dt = 0.0;
+  int iterations = 0;
+  Real residual = 0.0;
+  bool converged = true;
+  std::size_t unknowns = 0;
+  std::size_t free_surface = 0;  ///< fluid particles flagged free surface
+  Real p_background = 0.0;
+};
+
+/// Wall-clock seconds spent in each stage, summed over steps.
+struct StageTimes {
+  double boundaries = 0, neighbors = 0, free_surface = 0, predict = 0, assembly = 0, solve = 0, correct = 0,
+         advect = 0;
+  [[nodiscard]] double total() const {
+    return boundaries + neighbors + free_surface + predict + assembly + solve + correct + advect;
+  }
+};
+
+template <int D>
+class Simulation {
+  static_assert(D == 2, "boundary motion laws are two-dimensional for now");
+
+ public:
+  Simulation(Particles<D> particles, std::vector<Body> bodies, SchemeSettings settings);
+
+  /// The stable step (Eq. 14 and the viscous limit) for the present state.
+  [[nodiscard]] Real stable_time_step() const;
+  /// The three limits of stable_time_step, for messages: {velocity, force, viscous}.
+  [[nodiscard]] std::array<Real, 3> time_step_limits() const;
+
+  /// Advances the state by dt. Throws DivergenceError on NaN or Inf.
+  StepReport advance(Real dt);
+
+  // The stages of advance(), public so that tests can drive them one by one.
+  void move_boundaries(Real t);  ///< positions and velocities of every body's particles from its law
+  void update_neighbors();
+  void detect_free_surface();      ///< Eq. 8 summation density; below threshold * rho0 -> p = 0
+  void predict(Real dt);           ///< v* = v^n + dt (F + (1/rho) div tau), Eq. 3-4, 12
+  void solve_pressure(Real dt);    ///< div((1/rho) grad p) = div v* / dt, Eq. 5, 11, 13
+  void correct(Real dt);           ///< v^{n+1} = v* - dt (1/rho) grad p, Eq. 6, 10
+  void advect(Real dt);            ///< r^{n+1} = r^n + dt (v^{n+1} + v^n) / 2, Eq. 7
+
+  [[nodiscard]] Real time() const { return t_; }
+  [[nodiscard]] std::int64_t steps() const { return step_; }
+  [[nodiscard]] const Particles<D>& particles() const { return p_; }
+  [[nodiscard]] Particles<D>& particles() { return p_; }
+  [[nodiscard]] const std::vector<Body>& bodies() const { return bodies_; }
+  [[nodiscard]] const SchemeSettings& settings() const { return s_; }
+  [[nodiscard]] const NeighborList& neighbor_list() const { return nl_; }
+  [[nodiscard]] const StageTimes& stage_times() const { return times_; }
+  [[nodiscard]] const StepReport& last_report() const { return report_; }
+  [[nodiscard]] Real kernel_h() const { return s_.h(); }
+  /// The last pressure system: matrix, right-hand side, and the particle of each row.
+  [[nodiscard]] const linalg::SparseMatrix& pressure_matrix() const { return A_; }
+  [[nodiscard]] const linalg::Vector& pressure_rhs() const { return b_; }
+  [[nodiscard]] const std::vector<int>& unknown_index() const { return unknown_of_; }
+
+  /// Body force per unit mass on a fluid particle at x with velocity v at time t:
+  /// gravity, plus the fictitious forces in a turning frame.
+  [[nodiscard]] Vec<D> body_force(const Vec<D>& x, const Vec<D>& v, Real t) const;
+  /// The pressure force and viscous force (per unit depth in 2D) that the fluid
+  /// exerts on one body, and the torque about `centre` (z component).
+  struct Load {
+    Vec<D> force = Vec<D>::Zero();
+    Real torque = 0.0;
+  };
+  [[nodiscard]] Load load_on_body(int body, const Vec<D>& centre) const;
+
+  /// Restores time and step counters (restart).
+  void set_clock(Real t, std::int64_t step) {
+    t_ = t;
+    step_ = step;
+  }
+
+ private:
+  template <class K>
+  void predict_with(const K& k, Real dt);
+  template <class K>
+  void solve_pressure_with(const K& k, Real dt);
+  template <class K>
+  void correct_with(const K& k, Real dt);
+
+  Particles<D> p_;
+  std::vector<Body> bodies_;
+  SchemeSettings s_;
+  AnyKernel<D> kernel_;
+  CellList<D> cells_;
+  NeighborList nl_;
+  Real t_ = 0.0;
+  std::int64_t step_ = 0;
+
+  // Scratch arrays of the scheme, kept here and reused so that the time loop does not
+  // allocate once sizes settle.
+  std::vector<Vec<D>> v_old_, v_star_, acc_;
+  std::vector<Real> rho_op_, div_;
+  std::vector<std::uint8_t> is_fluid_, is_unknown_, want_div_;
+  // Pressure groups: a wall particle (member 0) and the dummies that copy its pressure.
+  std::vector<std::int64_t> group_offsets_;
+  std::vector<std::int32_t> group_members_;
+  [[nodiscard]] std::int64_t group_begin(std::size_t) const { return -1; }
+  [[nodiscard]] std::int64_t group_end(std::size_t i) const { return group_offsets_[i + 1] - group_offsets_[i]; }
+  /// g = -1 is the particle itself, g >= 0 its g-th dummy.
+  [[nodiscard]] std::size_t group_member(std::size_t i, std::int64_t g) const {
+    return g < 0 ? i : static_cast<std::size_t>(group_members_[group_offsets_[i] + g]);
+  }
+  std::vector<int> unknown_of_, capacity_;
+  linalg::CsrBuilder csr_;
+  linalg::SparseMatrix A_;
+  linalg::Vector b_, x_;
+  StepReport report_;
+  StageTimes times_;
+};
+
+}  // namespace isph

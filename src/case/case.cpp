@@ -1,0 +1,291 @@
+#include "isph/case/case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "isph/core/error.hpp"
+#include "isph/io/builtin_cases.hpp"
+
+namespace isph {
+
+namespace {
+
+using io::ParamSpec;
+using io::ParamType;
+
+ParamSpec real(std::string key, std::string def, std::string doc, std::optional<double> min = {},
+               std::optional<double> max = {}, bool min_excl = false, bool max_excl = false, std::string cond = {}) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::real;
+  s.default_toml = std::move(def);
+  s.doc = std::move(doc);
+  s.min = min;
+  s.max = max;
+  s.min_exclusive = min_excl;
+  s.max_exclusive = max_excl;
+  s.applies_if = std::move(cond);
+  return s;
+}
+
+ParamSpec word(std::string key, std::string def, std::vector<std::string> allowed, std::string doc,
+               std::string cond = {}) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::string;
+  s.default_toml = "\"" + def + "\"";
+  s.allowed = std::move(allowed);
+  s.doc = std::move(doc);
+  s.applies_if = std::move(cond);
+  return s;
+}
+
+ParamSpec flag(std::string key, bool def, std::string doc, std::string cond = {}) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::boolean;
+  s.default_toml = def ? "true" : "false";
+  s.doc = std::move(doc);
+  s.applies_if = std::move(cond);
+  return s;
+}
+
+ParamSpec integer(std::string key, long long def, std::string doc, double min, double max) {
+  ParamSpec s;
+  s.key = std::move(key);
+  s.type = ParamType::integer;
+  s.default_toml = std::to_string(def);
+  s.doc = std::move(doc);
+  s.min = min;
+  s.max = max;
+  return s;
+}
+
+io::Schema make_schema() {
+  const std::string rt = "case.geometry=revolving-tank", rect = "case.geometry=rectangular-tank";
+  io::Schema s;
+  s.add(word("case.name", "revolving-tank", {}, "name of the case; the default output directory is out/<name>"));
+  s.add(word("case.geometry", "revolving-tank", {"revolving-tank", "rectangular-tank"},
+             "the geometry: the paper's turning tank, or an open rectangular tank"));
+
+  s.add(real("fluid.density", "1260.0", "reference density rho0 [kg/m^3] (glycerol)", 0.0, {}, true));
+  s.add(real("fluid.viscosity", "0.974",
+             "dynamic viscosity mu [Pa s]; 0.974 gives Re = rho omega R Rr / mu = 9.7 at 1.5 rad/s", 0.0));
+  {
+    ParamSpec g;
+    g.key = "fluid.gravity";
+    g.type = ParamType::real_vector;
+    g.vector_size = 2;
+    g.default_toml = "[0.0, -9.81]";
+    g.doc = "gravity in the inertial frame [m/s^2]";
+    s.add(g);
+  }
+
+  s.add(real("revolving_tank.barrel_radius", "0.1", "inner radius R of the stationary barrel [m]", 0.0, {}, true,
+             false, rt));
+  s.add(real("revolving_tank.tank_depth", "0.05", "radial depth Rr of the fan-shaped tank [m]", 0.0, {}, true, false,
+             rt));
+  s.add(real("revolving_tank.opening_angle", "1.0", "opening angle of the tank [rad]", 0.0, 3.0, true, false, rt));
+  s.add(real("revolving_tank.start_angle", "3.141592653589793",
+             "direction of the tank's mid-line at t = 0 [rad from +x, counter-clockwise]; pi = 9 o'clock", -7.0, 7.0,
+             false, false, rt));
+  s.add(real("revolving_tank.fill_fraction", "0.5", "fraction of the tank's area filled, below a horizontal surface",
+             0.0, 1.0, true, true, rt));
+  s.add(real("revolving_tank.angular_velocity", "1.5", "angular speed of the tank [rad/s]", 0.0, 100.0, false, false,
+             rt));
+  s.add(word("revolving_tank.direction", "clockwise", {"clockwise", "counter-clockwise"}, "sense of turning", rt));
+  s.add(real("revolving_tank.ramp_time", "0.0", "time over which the speed rises linearly from 0 [s]; 0 = impulsive",
+             0.0, {}, false, false, rt));
+  s.add(real("revolving_tank.turns", "1.0", "length of the run, in turns of the tank", 0.0, 100.0, true, false, rt));
+  s.add(word("revolving_tank.frame", "inertial", {"inertial", "rotating"},
+             "frame of the equations: inertial, or turning with the tank (gravity turns, the barrel slides)", rt));
+  s.add(flag("revolving_tank.centrifugal", true, "centrifugal force in the turning frame", rt));
+  s.add(flag("revolving_tank.coriolis", true, "Coriolis force in the turning frame", rt));
+
+  s.add(real("rectangular_tank.width", "0.1", "inner width of the tank [m]", 0.0, {}, true, false, rect));
+  s.add(real("rectangular_tank.height", "0.1", "height of the tank walls [m]", 0.0, {}, true, false, rect));
+  s.add(real("rectangular_tank.fill_width", "0.1", "width of the fluid block at the left wall [m]", 0.0, {}, true,
+             false, rect));
+  s.add(real("rectangular_tank.fill_height", "0.05", "height of the fluid block [m]", 0.0, {}, true, false, rect));
+  s.add(real("rectangular_tank.end_time", "1.0", "simulated time [s]", 0.0, {}, true, false, rect));
+
+  s.add(real("discretisation.spacing", "0.001", "particle spacing dx [m] (the paper's 0.02 x tank depth)", 0.0, {},
+             true));
+  s.add(real("discretisation.smoothing_ratio", "1.3", "h / dx; the kernel support is 2h", 1.0, 2.5));
+  s.add(word("discretisation.kernel", "cubic-spline", {"cubic-spline", "wendland-c2"},
+             "smoothing kernel: the cubic spline of Shao & Lo (2003), or Wendland C2"));
+  s.add(integer("discretisation.dummy_layers", 4, "layers of dummy particles outside each wall", 1, 8));
+
+  s.add(word("pressure.source", "divergence-free", {"divergence-free", "density-invariant"},
+             "source of the pressure Poisson equation (Eq. 5): the paper's divergence-free form, or Shao & Lo's"));
+  s.add(word("pressure.solver", "bicgstab", {"bicgstab", "cg"}, "iterative solver (the paper's BiCGSTAB)"));
+  s.add(word("pressure.preconditioner", "jacobi", {"jacobi"}, "preconditioner"));
+  s.add(real("pressure.tolerance", "0.001", "stop at this normalised residual |b - Ax| / |b|", 0.0, 0.5, true));
+  s.add(integer("pressure.max_iterations", 1000, "iteration limit of one solve", 1, 1000000));
+  s.add(integer("pressure.max_failed_solves", 5, "solves in a row that may miss the tolerance before the run stops",
+                1, 1000000));
+  s.add(real("pressure.free_surface_threshold", "0.95",
+             "a fluid particle whose summation density is below this fraction of rho0 is on the free surface", 0.0,
+             1.0, true, true));
+  s.add(flag("pressure.background_pressure", false,
+             "Hu & Adams (2009), section 2.5: |most negative pressure| as a background pressure in Eq. 10; off by "
+             "default: with it the paper's case diverges (docs/numerics.md)"));
+  s.add(word("pressure.operator_density", "reference", {"reference", "summation"},
+             "density in the operators Eq. 10-13: rho0, or the summation density of Eq. 8"));
+
+  s.add(real("time.cfl", "0.25", "Eq. 14 velocity factor: dt <= cfl h / v_max", 0.0, 1.0, true));
+  s.add(real("time.force_factor", "0.25", "Eq. 14 force factor: dt <= f sqrt(h / |F|)", 0.0, 1.0, true));
+  s.add(real("time.viscous_factor", "0.125", "viscous limit (Morris 1997): dt <= v h^2 / nu", 0.0, 0.5, true));
+  s.add(real("time.max_step", "0.01", "largest time step [s]", 0.0, {}, true));
+
+  s.add(real("output.frame_interval", "0.1", "simulated time between VTK frames [s]", 0.0, {}, true));
+  s.add(flag("output.pictures", true, "draw a PNG at each eighth of a turn (and at the end)"));
+  s.add(integer("output.picture_width", 1000, "width of the pictures [px]", 200, 8000));
+  return s;
+}
+
+Real parse_turn_sign(const std::string& dir) { return dir == "clockwise" ? -1.0 : 1.0; }
+
+}  // namespace
+
+const io::Schema& case_schema() {
+  static const io::Schema schema = make_schema();  // immutable after construction
+  return schema;
+}
+
+Real turn_angle(const MotionLaw& turn, Real t) { return std::abs(turn.angle(t)); }
+
+io::Parameters load_case(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+  for (const auto& c : io::builtin_cases())
+    if (c.name == name_or_path) return io::read_case_text(c.toml, "built-in case " + c.name, case_schema(), overrides);
+  if (std::filesystem::exists(name_or_path) || name_or_path.find('/') != std::string::npos ||
+      name_or_path.ends_with(".toml"))
+    return io::read_case_file(name_or_path, case_schema(), overrides);
+  std::ostringstream msg;
+  msg << "unknown case '" << name_or_path << "': not a built-in case and no such file; built-in cases:";
+  for (const auto& c : io::builtin_cases()) msg << ' ' << c.name;
+  throw InputError(msg.str());
+}
+
+CaseSetup build_case(const io::Parameters& p) {
+  // Where a setting came from, for messages about combinations of settings.
+  auto where = [&](const std::string& key) {
+    const std::string& o = p.origin(key);
+    return (o == "default" ? p.source() : o) + ": key '" + key + "'";
+  };
+  CaseSetup c;
+  c.name = p.string("case.name");
+  c.geometry = p.string("case.geometry");
+  SchemeSettings& s = c.scheme;
+  s.rho0 = p.real("fluid.density");
+  s.mu = p.real("fluid.viscosity");
+  s.gravity = Vec2(p.reals("fluid.gravity")[0], p.reals("fluid.gravity")[1]);
+  s.dx = p.real("discretisation.spacing");
+  s.h_over_dx = p.real("discretisation.smoothing_ratio");
+  s.kernel = kernel_from_name(p.string("discretisation.kernel"));
+  const int layers = static_cast<int>(p.integer("discretisation.dummy_layers"));
+  s.source = p.string("pressure.source") == "density-invariant" ? SourceTerm::density_invariant
+                                                                 : SourceTerm::divergence_free;
+  s.solver.type = p.string("pressure.solver") == "cg" ? linalg::SolverType::cg : linalg::SolverType::bicgstab;
+  s.solver.tolerance = p.real("pressure.tolerance");
+  s.solver.max_iterations = static_cast<int>(p.integer("pressure.max_iterations"));
+  c.max_failed_solves = static_cast<int>(p.integer("pressure.max_failed_solves"));
+  s.free_surface_threshold = p.real("pressure.free_surface_threshold");
+  s.background_pressure = p.boolean("pressure.background_pressure");
+  s.operator_density =
+      p.string("pressure.operator_density") == "summation" ? OperatorDensity::summation : OperatorDensity::reference;
+  s.cfl = p.real("time.cfl");
+  s.force_factor = p.real("time.force_factor");
+  s.viscous_factor = p.real("time.viscous_factor");
+  s.max_dt = p.real("time.max_step");
+  c.output.frame_interval = p.real("output.frame_interval");
+  c.output.pictures = p.boolean("output.pictures");
+  c.output.picture_width = static_cast<int>(p.integer("output.picture_width"));
+
+  // Refuse runs that could not fit in memory before generating anything: a particle
+  // costs well under 1 KB, so 2e7 particles is already ~10 GB with solver and output.
+  auto check_count = [&](Real area, const char* what) {
+    const Real n = area / (s.dx * s.dx);
+    if (n > 2e7) {
+      std::ostringstream msg;
+      msg << where("discretisation.spacing") << " = " << s.dx << " gives about " << n << " particles in the "
+          << what << ", more than the 20 million this machine can hold; use a larger spacing";
+      throw InputError(msg.str());
+    }
+  };
+
+  if (c.geometry == "revolving-tank") {
+    geometry::RevolvingTankSpec g;
+    g.barrel_radius = p.real("revolving_tank.barrel_radius");
+    g.tank_depth = p.real("revolving_tank.tank_depth");
+    g.opening_angle = p.real("revolving_tank.opening_angle");
+    g.start_angle = p.real("revolving_tank.start_angle");
+    g.fill_fraction = p.real("revolving_tank.fill_fraction");
+    const Real w = p.real("revolving_tank.angular_velocity");
+    g.omega = parse_turn_sign(p.string("revolving_tank.direction")) * w;
+    g.ramp_time = p.real("revolving_tank.ramp_time");
+    g.rotating_frame = p.string("revolving_tank.frame") == "rotating";
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    if (!(g.tank_depth < g.barrel_radius))
+      throw InputError(where("revolving_tank.tank_depth") + " = " + std::to_string(g.tank_depth) +
+                       " must be smaller than revolving_tank.barrel_radius = " + std::to_string(g.barrel_radius));
+    if (s.dx > g.tank_depth / 8.0)
+      throw InputError(where("discretisation.spacing") + " = " + std::to_string(s.dx) +
+                       " is too coarse: at least 8 particles must fit across the tank depth (spacing <= " +
+                       std::to_string(g.tank_depth / 8.0) + ")");
+    check_count(0.5 * g.opening_angle * (g.barrel_radius * g.barrel_radius -
+                                         (g.barrel_radius - g.tank_depth) * (g.barrel_radius - g.tank_depth)),
+                "tank");
+    if (w == 0.0) throw InputError(where("revolving_tank.angular_velocity") + " must be > 0 for a turning tank");
+    c.scene = geometry::revolving_tank(g);
+    c.turn.kind = MotionLaw::Kind::rotation;
+    c.turn.omega = g.omega;
+    c.turn.ramp_time = g.ramp_time;
+    const Real turns = p.real("revolving_tank.turns");
+    // Time at which the tank has turned by angle a (inverse of MotionLaw::angle).
+    auto time_at = [&](Real a) {
+      const Real T = g.ramp_time;
+      if (T > 0.0 && a < 0.5 * w * T) return std::sqrt(2.0 * T * a / w);
+      return a / w + 0.5 * T;
+    };
+    c.end_time = time_at(turns * 2.0 * pi);
+    for (int k = 1; k <= static_cast<int>(std::floor(turns * 8.0 + 1e-9)); ++k) {
+      c.output.picture_times.push_back(time_at(k * pi / 4.0));
+      char name[64];
+      std::snprintf(name, sizeof name, "alpha-%03d", k * 45);
+      c.output.picture_names.emplace_back(name);
+    }
+    if (g.rotating_frame) {
+      s.frame.rotating = true;
+      s.frame.rotation = c.turn;
+      s.frame.centrifugal = p.boolean("revolving_tank.centrifugal");
+      s.frame.coriolis = p.boolean("revolving_tank.coriolis");
+    }
+  } else {
+    geometry::RectangularTankSpec g;
+    g.width = p.real("rectangular_tank.width");
+    g.height = p.real("rectangular_tank.height");
+    g.fill_width = p.real("rectangular_tank.fill_width");
+    g.fill_height = p.real("rectangular_tank.fill_height");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    if (g.fill_width > g.width + 1e-12 || g.fill_height > g.height + 1e-12)
+      throw InputError(where("rectangular_tank.fill_width") + ": the fluid block (rectangular_tank.fill_width x fill_height) must fit inside "
+                       "the tank (width x height)");
+    if (s.dx > std::min(g.fill_width, g.fill_height) / 4.0)
+      throw InputError(where("discretisation.spacing") + " = " + std::to_string(s.dx) +
+                       " is too coarse: at least 4 particles must fit across the fluid block");
+    check_count(g.fill_width * g.fill_height, "fluid block");
+    c.scene = geometry::rectangular_tank(g);
+    c.end_time = p.real("rectangular_tank.end_time");
+  }
+  c.output.picture_times.push_back(c.end_time);
+  c.output.picture_names.emplace_back("final");
+  return c;
+}
+
+}  // namespace isph

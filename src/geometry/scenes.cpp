@@ -1,0 +1,132 @@
+#include "isph/geometry/scenes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace isph::geometry {
+
+Vec2 Container::to_container_frame(const Vec2& x, Real t) const {
+  if (motion.kind == MotionLaw::Kind::fixed) return x;
+  return motion.centre + rotate(x - motion.centre, -motion.angle(t));
+}
+
+bool Container::contains(const Vec2& x, Real t) const {
+  const Vec2 y = to_container_frame(x, t);
+  if (kind == Kind::sector) return sector.contains(y);
+  return y.x() >= lo.x() && y.x() <= hi.x() && y.y() >= lo.y() && y.y() <= hi.y();
+}
+
+namespace {
+
+void add_walls(Scene& scene, const std::vector<Piece>& chain, bool closed, Real rho0, Real dx, int layers) {
+  const auto pts = generate_walls(chain, closed, {dx, layers});
+  const std::size_t base = scene.particles.size();
+  for (const auto& b : pts) {
+    const auto mirror = b.mirror < 0 ? -1 : static_cast<std::int32_t>(base + static_cast<std::size_t>(b.mirror));
+    scene.particles.add(b.x, Vec2::Zero(), rho0 * b.volume, rho0, b.is_wall ? Kind::wall : Kind::dummy, b.body,
+                        mirror);
+  }
+}
+
+void add_fluid(Scene& scene, const std::vector<FluidPoint>& pts, Real rho0) {
+  for (const auto& f : pts) scene.particles.add(f.x, Vec2::Zero(), rho0 * f.volume, rho0, Kind::fluid);
+}
+
+std::vector<Vec2> sample(const Piece& p, int n) {
+  std::vector<Vec2> out;
+  for (int k = 0; k <= n; ++k) out.push_back(p.point(static_cast<Real>(k) / n));
+  return out;
+}
+
+}  // namespace
+
+Scene revolving_tank(const RevolvingTankSpec& s) {
+  if (!(s.tank_depth > 0.0 && s.tank_depth < s.barrel_radius))
+    throw std::invalid_argument("revolving_tank: the tank depth must be positive and below the barrel radius");
+  Scene scene;
+  const Real R = s.barrel_radius, Rb = s.barrel_radius - s.tank_depth;
+  const Real th1 = s.start_angle - 0.5 * s.opening_angle, th2 = s.start_angle + 0.5 * s.opening_angle;
+  auto e = [](Real th) { return Vec2(std::cos(th), std::sin(th)); };
+
+  MotionLaw turn;
+  turn.kind = MotionLaw::Kind::rotation;
+  turn.omega = s.omega;
+  turn.ramp_time = s.ramp_time;
+
+  Body tank{"tank", turn, {}};
+  // The barrel is stationary. Only its arc across the tank's opening touches the fluid,
+  // so only that arc carries particles; they move with the tank (the circle maps onto
+  // itself) but carry velocity zero (paper section 5.1).
+  Body barrel{"barrel", turn, {}};
+  barrel.velocity.kind = VelocityLaw::Kind::zero;
+  if (s.rotating_frame) {
+    // Seen from the turning tank, the tank is at rest and the barrel wall slides
+    // with -omega x r.
+    tank.position = MotionLaw{};
+    barrel.position = MotionLaw{};
+    barrel.velocity.kind = VelocityLaw::Kind::rotation;
+    barrel.velocity.rotation = turn;
+    barrel.velocity.rotation.omega = -s.omega;
+  }
+  scene.bodies = {tank, barrel};
+
+  // Counter-clockwise around the fluid: barrel arc, side wall at th2 inwards, bottom arc
+  // back, side wall at th1 outwards. The tank owns the corners where its side walls
+  // meet the barrel (rank 0 beats the barrel's 1).
+  const std::vector<Piece> chain = {
+      Piece::arc(Vec2::Zero(), R, th1, th2, barrel_body, 1),
+      Piece::segment(R * e(th2), Rb * e(th2), tank_body),
+      Piece::arc(Vec2::Zero(), Rb, th2, th1, tank_body),
+      Piece::segment(Rb * e(th1), R * e(th1), tank_body),
+  };
+  add_walls(scene, chain, true, s.rho0, s.dx, s.dummy_layers);
+
+  scene.container.kind = Container::Kind::sector;
+  scene.container.sector = {Vec2::Zero(), Rb, R, th1, th2};
+  scene.container.motion = s.rotating_frame ? MotionLaw{} : turn;
+  const Real level = sector_fill_level(scene.container.sector, s.fill_fraction);
+  add_fluid(scene, ring_fill(scene.container.sector, s.dx, level), s.rho0);
+
+  // Outlines: the whole barrel circle (fixed) and the tank (moving with it).
+  Outline circle;
+  circle.closed = true;
+  for (int k = 0; k < 360; ++k) circle.points.push_back(R * e(2.0 * pi * k / 360.0));
+  Outline tank_line;
+  tank_line.body = s.rotating_frame ? -1 : tank_body;
+  tank_line.closed = false;  // open across the barrel, which the circle draws
+  for (std::size_t c = 1; c < chain.size(); ++c) {
+    auto pts = sample(chain[c], chain[c].kind == Piece::Kind::arc ? 60 : 1);
+    tank_line.points.insert(tank_line.points.end(), pts.begin(), pts.end());
+  }
+  scene.outlines = {circle, tank_line};
+  const Real m = R + (s.dummy_layers + 1) * s.dx;
+  scene.view = {-m, m, -m, m};
+  return scene;
+}
+
+Scene rectangular_tank(const RectangularTankSpec& s) {
+  if (!(s.fill_width <= s.width + 1e-12 && s.fill_height <= s.height + 1e-12))
+    throw std::invalid_argument("rectangular_tank: the fluid block must fit in the tank");
+  Scene scene;
+  scene.bodies = {Body{"tank", MotionLaw{}, {}}};
+  // Open top: left wall down, bottom, right wall up (fluid on the left of travel).
+  const std::vector<Piece> chain = {
+      Piece::segment({0.0, s.height}, {0.0, 0.0}, 0),
+      Piece::segment({0.0, 0.0}, {s.width, 0.0}, 0),
+      Piece::segment({s.width, 0.0}, {s.width, s.height}, 0),
+  };
+  add_walls(scene, chain, false, s.rho0, s.dx, s.dummy_layers);
+  add_fluid(scene, lattice_fill(Vec2::Zero(), s.fill_width, s.fill_height, s.dx), s.rho0);
+  scene.container.kind = Container::Kind::box;
+  scene.container.lo = {0.0, 0.0};
+  scene.container.hi = {s.width, std::numeric_limits<Real>::infinity()};
+  Outline walls;
+  walls.points = {{0.0, s.height}, {0.0, 0.0}, {s.width, 0.0}, {s.width, s.height}};
+  walls.body = 0;
+  scene.outlines = {walls};
+  const Real m = (s.dummy_layers + 1) * s.dx;
+  scene.view = {-m, s.width + m, -m, s.height + m};
+  return scene;
+}
+
+}  // namespace isph::geometry

@@ -1,0 +1,142 @@
+#include "isph/neighbors/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace isph {
+
+template <int D>
+std::int64_t CellList<D>::cell_of(const Vec<D>& p) const {
+  std::int64_t c = 0;
+  for (int d = D - 1; d >= 0; --d) {
+    auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / radius_));
+    k = std::clamp<std::int64_t>(k, 0, dims_[d] - 1);
+    c = c * dims_[d] + k;
+  }
+  return c;
+}
+
+template <int D>
+void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius) {
+  if (!(radius > 0.0)) throw std::invalid_argument("CellList: radius must be positive");
+  radius_ = radius;
+  const std::size_t n = x.size();
+  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::max());
+  Vec<D> hi = Vec<D>::Constant(std::numeric_limits<Real>::lowest());
+  for (const auto& p : x) {
+    if (!p.allFinite()) throw std::invalid_argument("CellList: non-finite particle position");
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (n == 0) {
+    lo.setZero();
+    hi.setZero();
+  }
+  origin_ = lo;
+  std::int64_t total = 1;
+  for (int d = 0; d < D; ++d) {
+    dims_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / radius)) + 1);
+    total *= dims_[d];
+  }
+  // A dense grid over the bounding box: cheap for the compact domains of free-surface
+  // flows. Guard against a runaway domain (a lost particle far away).
+  if (total > std::max<std::int64_t>(64 * static_cast<std::int64_t>(n), 1 << 20))
+    throw std::runtime_error("CellList: the particles span a domain far larger than their number "
+                             "suggests (a particle has left the domain?)");
+
+  particle_cell_.resize(n);
+  cell_start_.assign(static_cast<std::size_t>(total) + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) particle_cell_[i] = cell_of(x[i]);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
+  for (std::size_t c = 0; c < static_cast<std::size_t>(total); ++c) cell_start_[c + 1] += cell_start_[c];
+  sorted_.resize(n);
+  std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill[particle_cell_[i]]++] = static_cast<std::int32_t>(i);
+}
+
+template <int D>
+template <class F>
+void CellList<D>::for_each_candidate(const Vec<D>& p, F&& f) const {
+  Eigen::Matrix<std::int64_t, D, 1> k;
+  for (int d = 0; d < D; ++d) {
+    k[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / radius_)), 0,
+                                    dims_[d] - 1);
+  }
+  if constexpr (D == 2) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      const std::int64_t cy = k[1] + dy;
+      if (cy < 0 || cy >= dims_[1]) continue;
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const std::int64_t cx = k[0] + dx;
+        if (cx < 0 || cx >= dims_[0]) continue;
+        const std::int64_t c = cy * dims_[0] + cx;
+        for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) f(sorted_[s]);
+      }
+    }
+  } else {
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+      const std::int64_t cz = k[2] + dz;
+      if (cz < 0 || cz >= dims_[2]) continue;
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::int64_t cy = k[1] + dy;
+        if (cy < 0 || cy >= dims_[1]) continue;
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t cx = k[0] + dx;
+          if (cx < 0 || cx >= dims_[0]) continue;
+          const std::int64_t c = (cz * dims_[1] + cy) * dims_[0] + cx;
+          for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) f(sorted_[s]);
+        }
+      }
+    }
+  }
+}
+
+template <int D>
+void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out) const {
+  const auto n = static_cast<std::int64_t>(x.size());
+  const Real r2 = radius_ * radius_;
+  out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  // Pass 1 counts, pass 2 fills: each particle writes only its own slots, so the
+  // result does not depend on the thread count.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    std::int64_t cnt = 0;
+    const Vec<D>& xi = x[i];
+    for_each_candidate(xi, [&](std::int32_t j) {
+      if (j != i && (xi - x[j]).squaredNorm() < r2) ++cnt;
+    });
+    out.offsets[i + 1] = cnt;
+  }
+  for (std::int64_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    std::int64_t w = out.offsets[i];
+    const Vec<D>& xi = x[i];
+    for_each_candidate(xi, [&](std::int32_t j) {
+      if (j != i && (xi - x[j]).squaredNorm() < r2) out.indices[w++] = j;
+    });
+  }
+}
+
+template <int D>
+void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out) {
+  const std::size_t n = x.size();
+  out.offsets.assign(n + 1, 0);
+  out.indices.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && (x[i] - x[j]).squaredNorm() < radius * radius) out.indices.push_back(static_cast<std::int32_t>(j));
+    out.offsets[i + 1] = static_cast<std::int64_t>(out.indices.size());
+  }
+}
+
+template class CellList<2>;
+template class CellList<3>;
+template void brute_force_neighbors<2>(const std::vector<Vec<2>>&, Real, NeighborList&);
+template void brute_force_neighbors<3>(const std::vector<Vec<3>>&, Real, NeighborList&);
+
+}  // namespace isph

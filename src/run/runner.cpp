@@ -1,0 +1,263 @@
+#include "isph/run/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "isph/core/error.hpp"
+#include "isph/io/atomic_file.hpp"
+#include "isph/io/picture.hpp"
+#include "isph/io/vtk.hpp"
+
+namespace isph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Diagnostics {
+  Real ke = 0, vmax = 0, pmin = 0, pmax = 0, volume = 0;
+};
+
+Diagnostics measure(const Particles<2>& p) {
+  Diagnostics d;
+  d.pmin = std::numeric_limits<Real>::max();
+  d.pmax = std::numeric_limits<Real>::lowest();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::fluid) continue;
+    const Real v2 = p.v[i].squaredNorm();
+    d.ke += 0.5 * p.m[i] * v2;
+    d.vmax = std::max(d.vmax, std::sqrt(v2));
+    d.pmin = std::min(d.pmin, p.p[i]);
+    d.pmax = std::max(d.pmax, p.p[i]);
+    d.volume += p.m[i] / p.rho[i];
+  }
+  return d;
+}
+
+void write_frame(const std::filesystem::path& file, const Particles<2>& p) {
+  const std::size_t n = p.size();
+  std::vector<std::array<double, 3>> pts(n);
+  io::VtkRealArray vel{"velocity", 3, std::vector<double>(3 * n)};
+  io::VtkRealArray speed{"speed", 1, std::vector<double>(n)};
+  io::VtkRealArray pres{"pressure", 1, std::vector<double>(n)};
+  io::VtkRealArray dens{"density", 1, std::vector<double>(n)};
+  io::VtkIntArray kind{"kind", std::vector<std::int64_t>(n)};
+  io::VtkIntArray body{"body", std::vector<std::int64_t>(n)};
+  io::VtkIntArray fs{"free_surface", std::vector<std::int64_t>(n)};
+  io::VtkIntArray id{"id", std::vector<std::int64_t>(n)};
+  for (std::size_t i = 0; i < n; ++i) {
+    pts[i] = {p.x[i].x(), p.x[i].y(), 0.0};
+    vel.values[3 * i] = p.v[i].x();
+    vel.values[3 * i + 1] = p.v[i].y();
+    vel.values[3 * i + 2] = 0.0;
+    speed.values[i] = p.v[i].norm();
+    pres.values[i] = p.p[i];
+    dens.values[i] = p.rho[i];
+    kind.values[i] = static_cast<std::int64_t>(p.kind[i]);
+    body.values[i] = p.body[i];
+    fs.values[i] = p.free_surface[i];
+    id.values[i] = p.id[i];
+  }
+  io::write_vtp(file, pts, {vel, speed, pres, dens}, {kind, body, fs, id});
+}
+
+void write_picture(const std::filesystem::path& file, const Simulation<2>& sim, const CaseSetup& c, int width,
+                   const std::string& title) {
+  const auto& p = sim.particles();
+  io::PictureSpec spec;
+  spec.width_px = width;
+  spec.height_px = static_cast<int>(0.9 * width);
+  spec.bounds = {c.scene.view[0], c.scene.view[1], c.scene.view[2], c.scene.view[3]};
+  spec.title = title;
+  spec.colorbar_label = "speed [m/s]";
+  spec.particle_radius = 0.5 * c.scheme.dx;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::wall) continue;  // the outlines draw the wall lines
+    spec.points.push_back({p.x[i].x(), p.x[i].y()});
+    spec.values.push_back(p.v[i].norm());
+    spec.marks.push_back(p.kind[i] != Kind::fluid ? io::Mark::grey
+                         : p.free_surface[i]      ? io::Mark::outlined
+                                                  : io::Mark::coloured);
+  }
+  for (const auto& o : c.scene.outlines) {
+    io::Polyline line;
+    line.closed = o.closed;
+    line.width_px = 1.5;
+    for (const auto& q : o.points) {
+      const Vec2 x = o.body < 0 ? q : sim.bodies()[o.body].position_at(q, sim.time());
+      line.points.push_back({x.x(), x.y()});
+    }
+    spec.outlines.push_back(std::move(line));
+  }
+  io::write_png(file, spec);
+}
+
+std::string format_duration(double s) {
+  std::ostringstream o;
+  if (s >= 3600) o << static_cast<int>(s / 3600) << "h" << std::setw(2) << std::setfill('0') << static_cast<int>(std::fmod(s, 3600) / 60) << "m";
+  else if (s >= 60) o << static_cast<int>(s / 60) << "m" << std::setw(2) << std::setfill('0') << static_cast<int>(std::fmod(s, 60)) << "s";
+  else o << std::fixed << std::setprecision(1) << s << "s";
+  return o.str();
+}
+
+}  // namespace
+
+Real fluid_volume(const Particles<2>& p) {
+  Real v = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::fluid) v += p.m[i] / p.rho[i];
+  return v;
+}
+
+RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunOptions& opt) {
+  const auto t_start = Clock::now();
+  Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
+  const Real end = opt.end_time >= 0.0 ? opt.end_time : c.end_time;
+  const bool files = !opt.out_dir.empty();
+  RunSummary sum;
+  sum.particles = sim.particles().size();
+  sum.fluid = sim.particles().count(Kind::fluid);
+
+  std::ofstream diag;
+  std::optional<io::PvdSeries> series;
+  int frame = 0;
+  double output_s = 0.0;
+  if (files) {
+    io::ensure_writable_directory(opt.out_dir);
+    io::ensure_writable_directory(opt.out_dir / "frames");
+    if (c.output.pictures) io::ensure_writable_directory(opt.out_dir / "pictures");
+    io::write_file_atomic(opt.out_dir / "case.toml",
+                          "# The resolved case: every setting of this run. Rerun with: isph run " +
+                              (opt.out_dir / "case.toml").string() + "\n" + io::to_toml(params, case_schema()));
+    series.emplace(opt.out_dir / "frames.pvd");
+    diag.open(opt.out_dir / "diagnostics.csv");
+    if (!diag) throw OutputError("cannot write '" + (opt.out_dir / "diagnostics.csv").string() + "'");
+    diag << "step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
+            "fluid_volume,free_surface_particles,wall_time\n";
+  }
+  auto save_frame = [&]() {
+    if (!files) return;
+    const auto t0 = Clock::now();
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/%05d.vtp", frame++);
+    write_frame(opt.out_dir / name, sim.particles());
+    series->add(sim.time(), name);
+    diag.flush();
+    output_s += seconds_since(t0);
+  };
+  save_frame();
+
+  // Output events: frame times and picture times; steps are shortened to land on them.
+  std::size_t next_picture = 0;
+  Real next_frame = c.output.frame_interval;
+  const Real eps = 1e-9 * std::max<Real>(end, 1.0);
+  int failed_in_row = 0;
+  long long iter_total = 0;
+  auto last_progress = Clock::now() - std::chrono::seconds(10);
+
+  while (sim.time() < end - eps) {
+    Real target = std::min(end, next_frame);
+    if (next_picture < c.output.picture_times.size()) target = std::min(target, c.output.picture_times[next_picture]);
+    const Real dt_stable = sim.stable_time_step();
+    const Real remaining = target - sim.time();
+    const Real nsteps = std::ceil(remaining / dt_stable - 1e-9);
+    const Real dt = remaining / std::max<Real>(1.0, nsteps);
+    StepReport r;
+    try {
+      r = sim.advance(dt);
+    } catch (const DivergenceError&) {
+      save_frame();
+      throw;
+    }
+    if (sim.steps() == 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
+    iter_total += r.iterations;
+    sum.max_iterations = std::max(sum.max_iterations, r.iterations);
+    if (!r.converged) {
+      ++sum.failed_solves;
+      if (++failed_in_row >= c.max_failed_solves) {
+        save_frame();
+        std::ostringstream msg;
+        msg << "the pressure solve missed its tolerance " << failed_in_row << " steps in a row (step " << sim.steps()
+            << ", t = " << sim.time() << " s, residual " << r.residual << " after " << r.iterations
+            << " iterations); the last state is in the frames. Try a smaller time step or a larger "
+               "pressure.max_iterations";
+        throw DivergenceError(msg.str());
+      }
+    } else {
+      failed_in_row = 0;
+    }
+    // Every fluid particle must stay inside its container.
+    const auto& p = sim.particles();
+    const Real tol = 0.5 * c.scheme.dx;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != Kind::fluid) continue;
+      // Half a spacing of slack across a wall line before a particle counts as lost.
+      bool far_out = !c.scene.container.contains(p.x[i], sim.time());
+      for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
+        if (far_out && c.scene.container.contains(p.x[i] + d, sim.time())) far_out = false;
+      if (far_out) {
+        save_frame();
+        std::ostringstream msg;
+        msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()
+            << " s, at x = (" << p.x[i].x() << ", " << p.x[i].y() << ")";
+        throw DivergenceError(msg.str());
+      }
+    }
+
+    if (opt.on_step) opt.on_step(sim, c);
+    if (files) {
+      const auto d = measure(sim.particles());
+      diag << sim.steps() << ',' << sim.time() << ',' << turn_angle(c.turn, sim.time()) << ',' << r.dt << ','
+           << r.iterations << ',' << r.residual << ',' << (r.converged ? 1 : 0) << ',' << d.ke << ',' << d.vmax << ','
+           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << seconds_since(t_start)
+           << '\n';
+    }
+    const bool at_frame = sim.time() >= next_frame - eps;
+    if (at_frame) {
+      while (next_frame <= sim.time() + eps) next_frame += c.output.frame_interval;
+    }
+    bool at_picture = false;
+    std::string picture_name;
+    if (next_picture < c.output.picture_times.size() && sim.time() >= c.output.picture_times[next_picture] - eps) {
+      at_picture = true;
+      picture_name = c.output.picture_names[next_picture++];
+    }
+    if (at_frame || at_picture) save_frame();
+    if (files && at_picture && c.output.pictures) {
+      const auto t0 = Clock::now();
+      std::ostringstream title;
+      title << c.name << ": t = " << std::fixed << std::setprecision(3) << sim.time() << " s";
+      if (c.turn.kind == MotionLaw::Kind::rotation)
+        title << ", alpha = " << std::setprecision(0) << turn_angle(c.turn, sim.time()) * 180.0 / pi << " deg";
+      write_picture(opt.out_dir / "pictures" / (picture_name + ".png"), sim, c, c.output.picture_width, title.str());
+      output_s += seconds_since(t0);
+    }
+    if (opt.progress && (seconds_since(last_progress) > 0.5 || sim.time() >= end - eps)) {
+      last_progress = Clock::now();
+      const double el = seconds_since(t_start);
+      const double rate = static_cast<double>(sim.steps()) * static_cast<double>(sum.particles) / std::max(el, 1e-9);
+      const double left = el / std::max<double>(sim.time(), 1e-12) * (end - sim.time());
+      std::fprintf(stderr, "\r  t = %.4f s  alpha = %6.1f deg  step %lld  iter %3d  %.3g particle-steps/s  left %s   ",
+                   sim.time(), turn_angle(c.turn, sim.time()) * 180.0 / pi, static_cast<long long>(sim.steps()),
+                   r.iterations, rate, format_duration(left).c_str());
+    }
+  }
+  if (opt.progress) std::fprintf(stderr, "\n");
+  sum.steps = sim.steps();
+  sum.wall_seconds = seconds_since(t_start);
+  sum.output_seconds = output_s;
+  sum.stages = sim.stage_times();
+  sum.particle_steps_per_second =
+      static_cast<double>(sum.steps) * static_cast<double>(sum.particles) / std::max(sum.wall_seconds, 1e-9);
+  sum.mean_iterations = sum.steps ? static_cast<double>(iter_total) / static_cast<double>(sum.steps) : 0.0;
+  sum.final_volume = fluid_volume(sim.particles());
+  return sum;
+}
+
+}  // namespace isph

@@ -1,0 +1,400 @@
+#include "isph/scheme/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "isph/core/error.hpp"
+#include "isph/operators/operators.hpp"
+
+namespace isph {
+
+namespace {
+
+class StageTimer {
+ public:
+  explicit StageTimer(double& sink) : sink_(sink), t0_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
+
+template <int D>
+Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, SchemeSettings settings)
+    : p_(std::move(particles)), bodies_(std::move(bodies)), s_(settings), kernel_(make_kernel<D>(s_.kernel, s_.h())) {
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.kind[i] != Kind::fluid && (p_.body[i] < 0 || p_.body[i] >= static_cast<int>(bodies_.size())))
+      throw std::invalid_argument("Simulation: boundary particle without a valid body");
+    if (p_.kind[i] == Kind::dummy && (p_.mirror[i] < 0 || p_.kind[p_.mirror[i]] != Kind::wall))
+      throw std::invalid_argument("Simulation: dummy particle whose mirror is not a wall particle");
+  }
+  is_fluid_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) is_fluid_[i] = p_.kind[i] == Kind::fluid;
+  v_old_.resize(n);
+  v_star_.resize(n);
+  acc_.resize(n);
+  rho_op_.assign(n, s_.rho0);
+  div_.assign(n, 0.0);
+  is_unknown_.assign(n, 0);
+  unknown_of_.assign(n, -1);
+  want_div_.assign(n, 0);
+  // Pressure groups: each wall particle with the dummy particles that mirror it.
+  group_offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.kind[i] == Kind::dummy) ++group_offsets_[p_.mirror[i] + 1];
+  for (std::size_t i = 0; i < n; ++i) group_offsets_[i + 1] += group_offsets_[i];
+  group_members_.resize(static_cast<std::size_t>(group_offsets_[n]));
+  {
+    std::vector<std::int64_t> fill(group_offsets_.begin(), group_offsets_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (p_.kind[i] == Kind::dummy) group_members_[fill[p_.mirror[i]]++] = static_cast<std::int32_t>(i);
+  }
+  move_boundaries(t_);
+}
+
+template <int D>
+Vec<D> Simulation<D>::body_force(const Vec<D>& x, const Vec<D>& v, Real t) const {
+  if (!s_.frame.rotating) return s_.gravity;
+  const MotionLaw& f = s_.frame.rotation;
+  // Gravity is fixed in the inertial frame, so in the turning frame it turns back by
+  // the frame's angle.
+  Vec<D> a = rotate(s_.gravity, -f.angle(t));
+  const Real w = f.angular_velocity(t);
+  const Vec<D> r = x - f.centre;
+  if (s_.frame.centrifugal) a += w * w * r;                            // -Omega x (Omega x r)
+  if (s_.frame.coriolis) a += 2.0 * w * Vec<D>(v.y(), -v.x());         // -2 Omega x v
+  if (s_.frame.euler) a -= f.angular_acceleration(t) * Vec<D>(-r.y(), r.x());  // -dOmega/dt x r
+  return a;
+}
+
+template <int D>
+std::array<Real, 3> Simulation<D>::time_step_limits() const {
+  Real vmax = 0.0, fmax = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    vmax = std::max(vmax, p_.v[i].norm());
+    if (is_fluid_[i]) fmax = std::max(fmax, body_force(p_.x[i], p_.v[i], t_).norm());
+  }
+  const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
+  return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
+          fmax > 0.0 ? s_.force_factor * std::sqrt(h / fmax) : inf,  // Eq. 14, force term
+          s_.nu() > 0.0 ? s_.viscous_factor * h * h / s_.nu() : inf};  // Morris (1997)
+}
+
+template <int D>
+Real Simulation<D>::stable_time_step() const {
+  const auto l = time_step_limits();
+  return std::min({s_.max_dt, l[0], l[1], l[2]});
+}
+
+template <int D>
+void Simulation<D>::move_boundaries(Real t) {
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (is_fluid_[i]) continue;
+    const Body& b = bodies_[p_.body[i]];
+    p_.x[i] = b.position_at(p_.x0[i], t);
+    p_.v[i] = b.velocity_at(p_.x[i], t);
+  }
+}
+
+template <int D>
+void Simulation<D>::update_neighbors() {
+  cells_.build(p_.x, s_.h() * 2.0);
+  cells_.neighbors(p_.x, nl_);
+}
+
+template <int D>
+void Simulation<D>::detect_free_surface() {
+  std::visit([&](const auto& k) { ops::summation_density<D>(k, p_.x, p_.m, nl_, p_.rho); }, kernel_);
+  const Real limit = s_.free_surface_threshold * s_.rho0;
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    rho_op_[i] = s_.operator_density == OperatorDensity::summation ? p_.rho[i] : s_.rho0;
+    // Only fluid particles can be on the free surface; a wall particle takes its
+    // pressure from the fluid next to it (and p = 0 when no fluid is near).
+    if (!is_fluid_[i]) {
+      p_.free_surface[i] = 0;
+      continue;
+    }
+    // Section 5.2 (after Shao 2012): the summation density of Eq. 8 has dropped
+    // below the threshold.
+    p_.free_surface[i] = p_.rho[i] < limit;
+  }
+}
+
+template <int D>
+template <class K>
+void Simulation<D>::predict_with(const K& k, Real dt) {
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    v_old_[i] = p_.v[i];
+    acc_[i] = is_fluid_[i] ? body_force(p_.x[i], p_.v[i], t_) : Vec<D>::Zero();
+  }
+  ops::viscous_acceleration<D>(k, s_.mu, p_.x, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) v_star_[i] = is_fluid_[i] ? Vec<D>(p_.v[i] + dt * acc_[i]) : p_.v[i];
+}
+
+template <int D>
+void Simulation<D>::predict(Real dt) {
+  StageTimer timer(times_.predict);
+  std::visit([&](const auto& k) { predict_with(k, dt); }, kernel_);
+}
+
+template <int D>
+template <class K>
+void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
+  const std::size_t n = p_.size();
+  {
+    StageTimer timer(times_.assembly);
+    // Unknowns: fluid and wall particles off the free surface. Free-surface particles
+    // are Dirichlet p = 0; a dummy particle takes its wall particle's pressure
+    // (homogeneous Neumann, paper section 5.1), so it is folded into that column.
+    int rows = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      // A wall particle with no dummy column carries no mass and no equation.
+      is_unknown_[i] = is_fluid_[i] ? !p_.free_surface[i] : (p_.kind[i] == Kind::wall && group_end(i) > 0);
+      unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    }
+    // The divergence is needed at every particle of an unknown's group.
+    for (std::size_t i = 0; i < n; ++i)
+      want_div_[i] = is_unknown_[i] || (p_.kind[i] == Kind::dummy && is_unknown_[p_.mirror[i]]);
+    ops::velocity_divergence<D>(k, p_.x, v_star_, p_.m, rho_op_, nl_, want_div_, div_);
+
+    capacity_.assign(static_cast<std::size_t>(rows), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!is_unknown_[i]) continue;
+      int cap = 1;
+      for (auto g = group_begin(i); g < group_end(i); ++g) {
+        const auto q = group_member(i, g);
+        cap += static_cast<int>(nl_.end(q) - nl_.begin(q));
+      }
+      capacity_[unknown_of_[i]] = cap;
+    }
+    csr_.reset(capacity_);
+    b_.resize(rows);
+    x_.resize(rows);
+
+    const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::int64_t i = 0; i < ni; ++i) {
+      if (!is_unknown_[i]) continue;
+      const int r = unknown_of_[i];
+      int* cols = csr_.cols(r);
+      Real* vals = csr_.vals(r);
+      int len = 1;
+      Real diag = 0.0, rhs = 0.0;
+      // A wall particle and the dummy particles that copy its pressure share one
+      // unknown, so its equation is the volume-weighted sum of the equations of the
+      // whole group (a fluid particle's group is itself). Weighting every row by its
+      // volume V_i makes the pair terms V_i a_ij symmetric, so that the discrete fluxes
+      // balance and the whole velocity jump at a wall acts as a source, also the part
+      // that the kernel spreads onto the dummy layers.
+      for (auto g = group_begin(i); g < group_end(i); ++g) {
+        const auto q = group_member(i, g);
+        const Real Vq = p_.m[q] / rho_op_[q];
+        for (auto e = nl_.begin(q); e < nl_.end(q); ++e) {
+          const auto j = nl_.indices[e];
+          // Between two boundary particles there is no equation to satisfy: the wall
+          // pressure is the Neumann extension of the fluid's (dp/dn = 0), not a field
+          // of its own. Coupling walls to walls would let pressure diffuse along the
+          // wall layers to the dry wall above the free surface and leak the source.
+          if (!is_fluid_[q] && !is_fluid_[j]) continue;
+          const auto col = p_.kind[j] == Kind::dummy ? p_.mirror[j] : j;
+          if (col == i) continue;  // the same unknown on both sides: p_q - p_j = 0
+          // Eq. 13 with the sign turned so the diagonal is positive:
+          //   sum_j a_qj (p_q - p_j) = -div v*_q / dt,  a_qj = -laplacian_coefficient >= 0.
+          const Real a = -Vq * ops::laplacian_coefficient<D, K>(k, p_.x[q] - p_.x[j], p_.m[j], rho_op_[q], rho_op_[j]);
+          diag += a;
+          if (!is_unknown_[col]) continue;  // Dirichlet p = 0 on the free surface
+          cols[len] = unknown_of_[col];
+          vals[len] = -a;
+          ++len;
+        }
+        // Eq. 5, divergence-free source.
+        Real src = -div_[q] / dt;
+        if (s_.source == SourceTerm::density_invariant && is_fluid_[q]) {
+          // Shao & Lo (2003): div((1/rho) grad p) = (rho0 - rho*) / (rho0 dt^2), with the
+          // intermediate density rho* = rho^n (1 - dt div v*) from Eq. 1.
+          const Real rho_star = p_.rho[q] * (1.0 - dt * div_[q]);
+          src = -(s_.rho0 - rho_star) / (s_.rho0 * dt * dt);
+        }
+        rhs += Vq * src;
+      }
+      if (!(diag > 0.0)) {  // nothing couples this unknown to the rest: p = 0
+        diag = 1.0;
+        len = 1;
+        rhs = 0.0;
+      }
+      cols[0] = r;
+      vals[0] = diag;
+      csr_.finish_row(r, len);
+      b_[r] = rhs;
+      x_[r] = p_.p[i];  // warm start from the last step's pressure
+    }
+    csr_.build(A_, rows);
+  }
+  {
+    StageTimer timer(times_.solve);
+    const auto res = linalg::solve(A_, b_, x_, s_.solver);
+    report_.iterations = res.iterations;
+    report_.residual = res.residual;
+    report_.converged = res.converged;
+    report_.unknowns = static_cast<std::size_t>(A_.rows());
+  }
+  Real pmin = 0.0;
+  std::size_t nfs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.kind[i] == Kind::dummy) continue;
+    p_.p[i] = is_unknown_[i] ? x_[unknown_of_[i]] : 0.0;
+    pmin = std::min(pmin, p_.p[i]);
+    nfs += is_fluid_[i] && p_.free_surface[i];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.kind[i] == Kind::dummy) p_.p[i] = p_.p[p_.mirror[i]];
+  // A wall particle between two dummy columns takes the kernel-weighted mean of the
+  // wall particles around it that hold an unknown (for output and loads only).
+  {
+    const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < ni; ++i) {
+      if (p_.kind[i] != Kind::wall || group_end(i) > 0) continue;
+      Real sw = 0.0, sp = 0.0;
+      for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
+        const auto j = nl_.indices[q];
+        if (p_.kind[j] != Kind::wall || group_end(j) == 0) continue;
+        const Real w = k.W((p_.x[i] - p_.x[j]).norm());
+        sw += w;
+        sp += w * p_.p[j];
+      }
+      p_.p[i] = sw > 0.0 ? sp / sw : 0.0;
+    }
+  }
+  report_.free_surface = nfs;
+  // Hu & Adams (2009), section 2.5: where negative pressure appears, the pressure
+  // gradient uses a background pressure equal to the magnitude of the most negative one.
+  report_.p_background = s_.background_pressure ? -pmin : 0.0;
+}
+
+template <int D>
+void Simulation<D>::solve_pressure(Real dt) {
+  std::visit([&](const auto& k) { solve_pressure_with(k, dt); }, kernel_);
+}
+
+template <int D>
+template <class K>
+void Simulation<D>::correct_with(const K& k, Real dt) {
+  ops::pressure_gradient<D>(k, p_.x, p_.p, report_.p_background, p_.m, rho_op_, nl_, is_fluid_, acc_);
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid_[i]) p_.v[i] = v_star_[i] - dt * acc_[i];  // Eq. 6, from v* (the printed v^n is a misprint)
+}
+
+template <int D>
+void Simulation<D>::correct(Real dt) {
+  StageTimer timer(times_.correct);
+  std::visit([&](const auto& k) { correct_with(k, dt); }, kernel_);
+}
+
+template <int D>
+void Simulation<D>::advect(Real dt) {
+  StageTimer timer(times_.advect);
+  const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid_[i]) p_.x[i] += (0.5 * dt) * (p_.v[i] + v_old_[i]);
+}
+
+template <int D>
+StepReport Simulation<D>::advance(Real dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("Simulation::advance: dt must be positive");
+  report_ = StepReport{};
+  report_.dt = dt;
+  {
+    StageTimer timer(times_.boundaries);
+    move_boundaries(t_ + dt);
+  }
+  {
+    StageTimer timer(times_.neighbors);
+    update_neighbors();
+  }
+  {
+    StageTimer timer(times_.free_surface);
+    detect_free_surface();
+  }
+  predict(dt);
+  solve_pressure(dt);
+  correct(dt);
+  advect(dt);
+  t_ += dt;
+  ++step_;
+
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!is_fluid_[i]) continue;
+    if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.p[i])) {
+      std::ostringstream msg;
+      msg << "the solution diverged at step " << step_ << ", t = " << t_ << " s: fluid particle " << p_.id[i]
+          << " has a non-finite value (x = " << p_.x[i].transpose() << ", v = " << p_.v[i].transpose()
+          << ", p = " << p_.p[i] << ")";
+      throw DivergenceError(msg.str());
+    }
+  }
+  return report_;
+}
+
+template <int D>
+typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>& centre) const {
+  const std::size_t n = p_.size();
+  std::vector<Vec<D>> f(n, Vec<D>::Zero());
+  std::vector<Real> tq(n, 0.0);
+  const Real eta2 = 0.01 * s_.h() * s_.h();
+  std::visit(
+      [&](const auto& k) {
+        using K = std::decay_t<decltype(k)>;
+        const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+        for (std::int64_t i = 0; i < ni; ++i) {
+          if (!is_fluid_[i]) continue;
+          for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
+            const auto j = nl_.indices[q];
+            if (is_fluid_[j] || p_.body[j] != body) continue;
+            const Vec<D> rij = p_.x[i] - p_.x[j];
+            const Real r = rij.norm();
+            const Vec<D> g = grad_W<K, D>(k, rij, r);
+            // The pair forces of Eq. 10 and Eq. 12 on fluid particle i from boundary
+            // particle j; the body feels the opposite.
+            const Vec<D> on_i_pressure =
+                -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
+            const Vec<D> on_i_visc = p_.m[i] * p_.m[j] * 2.0 * s_.mu * rij.dot(g) / (rho_op_[i] * rho_op_[j] * (r * r + eta2)) *
+                                     (p_.v[i] - p_.v[j]);
+            const Vec<D> on_body = -(on_i_pressure + on_i_visc);
+            f[i] += on_body;
+            tq[i] += cross2(p_.x[j] - centre, on_body);
+          }
+        }
+      },
+      kernel_);
+  Load load;
+  for (std::size_t i = 0; i < n; ++i) {
+    load.force += f[i];
+    load.torque += tq[i];
+  }
+  return load;
+}
+
+template class Simulation<2>;
+
+}  // namespace isph

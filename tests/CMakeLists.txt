@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: every tests/unit/*.cpp goes into one executable, each test labelled "unit".
+file(GLOB ISPH_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(isph_unit_tests ${ISPH_UNIT_TESTS})
+target_link_libraries(isph_unit_tests PRIVATE isph::isph GTest::gtest_main PkgConfig::CAIRO isph_warnings)
+target_compile_definitions(isph_unit_tests PRIVATE
+  ISPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(isph_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Case tests: short runs of whole cases against exact or published answers.
+file(GLOB ISPH_CASE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+if(ISPH_CASE_TESTS)
+  add_executable(isph_case_tests ${ISPH_CASE_TESTS})
+  target_link_libraries(isph_case_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+  target_compile_definitions(isph_case_tests PRIVATE
+    ISPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(isph_case_tests PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
+endif()
+
+# The command-line tool end to end: exit codes and messages for bad input.
+add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND}
+  -DISPH=$<TARGET_FILE:isph_cli> -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
+set_tests_properties(cli.bad_input PROPERTIES LABELS cli)

@@ -1,0 +1,287 @@
+// Unit tests of the sparse linear solvers and the row-by-row CSR builder
+// (include/isph/linalg/solver.hpp).
+#include "isph/linalg/solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using isph::Real;
+using isph::linalg::CsrBuilder;
+using isph::linalg::SolverSettings;
+using isph::linalg::SolverType;
+using isph::linalg::SparseMatrix;
+using isph::linalg::Vector;
+
+// The 5-point Laplacian on an n x n grid with homogeneous Dirichlet conditions
+// (unknowns at interior nodes only), scaled by -1 so that it is SPD:
+//   4 u_ij - u_i-1,j - u_i+1,j - u_i,j-1 - u_i,j+1.
+// Built with CsrBuilder; each row's entries are written out of order and the diagonal
+// in two halves, so the builder's sorting and merging are exercised.
+SparseMatrix poisson(int n) {
+  const int N = n * n;
+  CsrBuilder b;
+  b.reset(std::vector<int>(static_cast<std::size_t>(N), 6));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int r = j * n + i;
+      int k = 0;
+      auto put = [&](int col, Real val) {
+        b.cols(r)[k] = col;
+        b.vals(r)[k] = val;
+        ++k;
+      };
+      if (i + 1 < n) put(r + 1, -1.0);
+      put(r, 2.0);
+      if (j > 0) put(r - n, -1.0);
+      if (i > 0) put(r - 1, -1.0);
+      if (j + 1 < n) put(r + n, -1.0);
+      put(r, 2.0);
+      b.finish_row(r, k);
+    }
+  SparseMatrix A;
+  b.build(A, N);
+  return A;
+}
+
+// Extreme eigenvalues of the 5-point Laplacian: 4 -+ 4 cos(pi/(n+1)).
+Real poisson_condition(int n) {
+  const Real c = std::cos(isph::pi / (n + 1));
+  return (4.0 + 4.0 * c) / (4.0 - 4.0 * c);
+}
+
+Vector smooth_solution(int n) {
+  Vector x(n * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Real X = (i + 1.0) / (n + 1), Y = (j + 1.0) / (n + 1);
+      x[j * n + i] = std::sin(3.0 * X) * std::cos(2.0 * Y) + X * Y + 0.3;
+    }
+  return x;
+}
+
+TEST(CsrBuilderTest, SortsRowsAndMergesDuplicates) {
+  CsrBuilder b;
+  b.reset({5, 3, 4, 2});
+  {  // row 0: unsorted with two duplicated columns
+    const int cols[] = {3, 1, 3, 0, 1};
+    const Real vals[] = {1.0, 2.0, 3.0, 4.0, 5.0};
+    for (int k = 0; k < 5; ++k) {
+      b.cols(0)[k] = cols[k];
+      b.vals(0)[k] = vals[k];
+    }
+    b.finish_row(0, 5);
+  }
+  {  // row 1: uses only 2 of its 3 slots, reverse order
+    b.cols(1)[0] = 4;
+    b.vals(1)[0] = -1.0;
+    b.cols(1)[1] = 2;
+    b.vals(1)[1] = 0.5;
+    b.finish_row(1, 2);
+  }
+  b.finish_row(2, 0);  // row 2: empty
+  {  // row 3: one column, twice
+    b.cols(3)[0] = 2;
+    b.vals(3)[0] = 1.25;
+    b.cols(3)[1] = 2;
+    b.vals(3)[1] = 0.75;
+    b.finish_row(3, 2);
+  }
+  SparseMatrix A;
+  b.build(A, 5);
+  ASSERT_EQ(A.rows(), 4);
+  ASSERT_EQ(A.cols(), 5);
+  ASSERT_EQ(A.nonZeros(), 3 + 2 + 0 + 1);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const std::vector<int> expect_outer{0, 3, 5, 5, 6};
+  for (int i = 0; i <= 4; ++i) EXPECT_EQ(outer[i], expect_outer[i]) << "row start " << i;
+  const std::vector<int> expect_inner{0, 1, 3, 2, 4, 2};
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(inner[k], expect_inner[k]) << "entry " << k;
+  // Sums of a few small dyadic numbers are exact in binary; 1e-15 only guards the
+  // comparison itself.
+  EXPECT_NEAR(A.coeff(0, 0), 4.0, 1e-15);
+  EXPECT_NEAR(A.coeff(0, 1), 7.0, 1e-15);
+  EXPECT_NEAR(A.coeff(0, 3), 4.0, 1e-15);
+  EXPECT_NEAR(A.coeff(1, 2), 0.5, 1e-15);
+  EXPECT_NEAR(A.coeff(1, 4), -1.0, 1e-15);
+  EXPECT_NEAR(A.coeff(3, 2), 2.0, 1e-15);
+  EXPECT_NEAR(A.coeff(2, 0), 0.0, 1e-15);
+  // The builder's matrix is a valid compressed Eigen matrix: a product works.
+  Vector x = Vector::LinSpaced(5, 1.0, 5.0);
+  const Vector y = A * x;
+  EXPECT_NEAR(y[0], 4.0 * 1 + 7.0 * 2 + 4.0 * 4, 1e-13);
+  EXPECT_NEAR(y[1], 0.5 * 3 - 1.0 * 5, 1e-13);
+  EXPECT_NEAR(y[2], 0.0, 1e-13);
+  EXPECT_NEAR(y[3], 2.0 * 3, 1e-13);
+}
+
+TEST(CsrBuilderTest, PoissonMatrixStructure) {
+  const int n = 6;
+  const SparseMatrix A = poisson(n);
+  ASSERT_EQ(A.rows(), n * n);
+  // nnz: n^2 diagonals + 4 n (n - 1) off-diagonals.
+  EXPECT_EQ(A.nonZeros(), n * n + 4 * n * (n - 1));
+  for (int r = 0; r < A.rows(); ++r) {
+    for (int k = A.outerIndexPtr()[r] + 1; k < A.outerIndexPtr()[r + 1]; ++k)
+      EXPECT_LT(A.innerIndexPtr()[k - 1], A.innerIndexPtr()[k]) << "row " << r << " not strictly sorted";
+    EXPECT_NEAR(A.coeff(r, r), 4.0, 1e-15);  // 2 + 2 merged
+  }
+  const SparseMatrix At = SparseMatrix(A.transpose());
+  EXPECT_NEAR((A - At).norm(), 0.0, 1e-15);
+}
+
+struct SolverCase {
+  SolverType type;
+  const char* name;
+};
+
+class SolverTest : public ::testing::TestWithParam<SolverCase> {};
+
+TEST_P(SolverTest, SolvesPoissonToTolerance) {
+  const int n = 30;
+  const SparseMatrix A = poisson(n);
+  const Vector xs = smooth_solution(n);
+  const Vector b = A * xs;
+  for (const Real tol : {1e-6, 1e-10}) {
+    SolverSettings s;
+    s.type = GetParam().type;
+    s.tolerance = tol;
+    s.max_iterations = 5000;
+    Vector x = Vector::Zero(b.size());
+    const auto r = isph::linalg::solve(A, b, x, s);
+    const Real true_res = (b - A * x).norm() / b.norm();
+    const Real err = (x - xs).norm() / xs.norm();
+    std::printf("[ solver   ] %s tol=%g: %d iterations, residual %.3e, error %.3e\n", GetParam().name, tol,
+                r.iterations, r.residual, err);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.residual, tol);
+    EXPECT_GT(r.iterations, 0);
+    // The reported residual is the true one of the returned x.
+    EXPECT_NEAR(r.residual, true_res, 1e-3 * true_res + 1e-16);
+    // |x - x*| / |x*| <= cond(A) |b - A x| / |b| (an analytic bound; cond = 392 for n = 30).
+    EXPECT_LE(err, poisson_condition(n) * r.residual * (1.0 + 1e-6));
+    EXPECT_LT(err, poisson_condition(n) * tol);
+  }
+}
+
+TEST_P(SolverTest, WarmStartAtSolutionNeedsNoIterations) {
+  const int n = 20;
+  const SparseMatrix A = poisson(n);
+  const Vector xs = smooth_solution(n);
+  const Vector b = A * xs;
+  SolverSettings s;
+  s.type = GetParam().type;
+  s.tolerance = 1e-8;
+  Vector x = xs;
+  const auto r = isph::linalg::solve(A, b, x, s);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  // x* is exact up to the round-off of b = A x*: relative ~1e-16 per entry.
+  EXPECT_LT((x - xs).norm() / xs.norm(), 1e-12);
+}
+
+TEST_P(SolverTest, ZeroRightHandSideGivesZero) {
+  const SparseMatrix A = poisson(10);
+  const Vector b = Vector::Zero(100);
+  SolverSettings s;
+  s.type = GetParam().type;
+  Vector x = Vector::Constant(100, 3.5);  // a non-zero warm start must be discarded
+  const auto r = isph::linalg::solve(A, b, x, s);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_NEAR(r.residual, 0.0, 1e-300);
+  EXPECT_NEAR(x.norm(), 0.0, 1e-300);  // set to zero, not computed
+  // A wrongly sized warm start is replaced.
+  Vector y(3);
+  y.setOnes();
+  const auto r2 = isph::linalg::solve(A, b, y, s);
+  EXPECT_TRUE(r2.converged);
+  ASSERT_EQ(y.size(), 100);
+  EXPECT_NEAR(y.norm(), 0.0, 1e-300);
+}
+
+TEST_P(SolverTest, NonConvergingSolveIsReported) {
+  // 60 x 60 Poisson (cond ~ 1500) to 1e-12 in one iteration: impossible, since one
+  // Krylov step reduces the residual by far less than 1e12 (measured after one
+  // iteration: 0.30 for BiCGSTAB, 0.51 for CG).
+  const int n = 60;
+  const SparseMatrix A = poisson(n);
+  const Vector b = A * smooth_solution(n);
+  SolverSettings s;
+  s.type = GetParam().type;
+  s.tolerance = 1e-12;
+  s.max_iterations = 1;
+  Vector x = Vector::Zero(b.size());
+  const auto r = isph::linalg::solve(A, b, x, s);
+  std::printf("[ solver   ] %s max_iterations=1: %d iterations, residual %.3e, converged %d\n", GetParam().name,
+              r.iterations, r.residual, static_cast<int>(r.converged));
+  EXPECT_FALSE(r.converged);
+  EXPECT_LE(r.iterations, 1);
+  EXPECT_GT(r.residual, s.tolerance);
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_NEAR(r.residual, (b - A * x).norm() / b.norm(), 1e-10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Krylov, SolverTest,
+                         ::testing::Values(SolverCase{SolverType::bicgstab, "bicgstab"},
+                                           SolverCase{SolverType::cg, "cg"}),
+                         [](const ::testing::TestParamInfo<SolverCase>& i) { return std::string(i.param.name); });
+
+TEST(SolverNonSymmetric, BicgstabSolvesConvectionDiffusion) {
+  // A non-symmetric system (upwind convection + diffusion, diagonally dominant), as the
+  // pressure Poisson matrix with wall rows is: BiCGSTAB must solve it.
+  const int n = 25, N = n * n;
+  CsrBuilder b;
+  b.reset(std::vector<int>(static_cast<std::size_t>(N), 5));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int r = j * n + i;
+      int k = 0;
+      auto put = [&](int col, Real val) {
+        b.cols(r)[k] = col;
+        b.vals(r)[k] = val;
+        ++k;
+      };
+      put(r, 4.0 + 1.5);
+      if (i > 0) put(r - 1, -1.0 - 1.5);  // upwind in +x
+      if (i + 1 < n) put(r + 1, -1.0);
+      if (j > 0) put(r - n, -1.0);
+      if (j + 1 < n) put(r + n, -1.0);
+      b.finish_row(r, k);
+    }
+  SparseMatrix A;
+  b.build(A, N);
+  ASSERT_GT((A - SparseMatrix(A.transpose())).norm(), 1.0);  // really non-symmetric
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  Vector xs(N);
+  for (int i = 0; i < N; ++i) xs[i] = u(gen);
+  const Vector rhs = A * xs;
+  SolverSettings s;
+  s.type = SolverType::bicgstab;
+  s.tolerance = 1e-10;
+  Vector x = Vector::Zero(N);
+  const auto r = isph::linalg::solve(A, rhs, x, s);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.residual, s.tolerance);
+  // |x - x*| / |x*| <= cond_2(A) * residual; cond_2(A) = 100.2 for this matrix
+  // (measured once with a dense SVD), so 1e3 * 1e-10 = 1e-7 bounds it with margin 10.
+  EXPECT_LT((x - xs).norm() / xs.norm(), 1e-7);
+}
+
+TEST(SolverEmpty, EmptySystemConverges) {
+  SparseMatrix A(0, 0);
+  Vector b(0), x(0);
+  const auto r = isph::linalg::solve(A, b, x, SolverSettings{});
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+}
+
+}  // namespace
