@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
                   s.particles, s.fluid, static_cast<long long>(s.steps), opt.end_time, omp_get_max_threads());
       std::printf("wall time %.3f s, %.4g particle-steps/s, %.1f ns per particle per step\n", s.wall_seconds,
                   s.particle_steps_per_second, 1e9 / s.particle_steps_per_second);
-      std::printf("solver iterations per step: mean %.1f, max %d; failed solves %d\n", s.mean_iterations,
-                  s.max_iterations, s.failed_solves);
+      std::printf("solver iterations per step: mean %.1f, max %d; failed solves %d; wall safeguard used %lld times\n",
+                  s.mean_iterations, s.max_iterations, s.failed_solves, static_cast<long long>(s.wall_contacts));
       std::printf("share of the solve in the step: %.1f %%\n", 100.0 * s.stages.solve / s.wall_seconds);
       print_stages(s);
       return 0;
@@ -124,9 +124,10 @@ int main(int argc, char** argv) {
                    setup.scene.particles.size(), setup.scene.particles.count(isph::Kind::fluid), setup.end_time,
                    opt.out_dir.c_str());
     const auto s = isph::run_case(setup, params, opt);
-    std::printf("done: %lld steps in %.2f s (%.3g particle-steps/s), mean %.1f solver iterations, fluid volume %+.2f %%\n",
+    std::printf("done: %lld steps in %.2f s (%.3g particle-steps/s), mean %.1f solver iterations, fluid volume %+.2f %%, "
+                "wall safeguard used %lld times\n",
                 static_cast<long long>(s.steps), s.wall_seconds, s.particle_steps_per_second, s.mean_iterations,
-                100.0 * (s.final_volume / s.initial_volume - 1.0));
+                100.0 * (s.final_volume / s.initial_volume - 1.0), static_cast<long long>(s.wall_contacts));
     return 0;
   } catch (const isph::InputError& e) {
     std::fprintf(stderr, "isph: error: %s\n", e.what());

@@ -131,6 +131,12 @@ io::Schema make_schema() {
   s.add(flag("pressure.background_pressure", false,
              "Hu & Adams (2009), section 2.5: |most negative pressure| as a background pressure in Eq. 10; off by "
              "default: with it the paper's case diverges (docs/numerics.md)"));
+  s.add(flag("pressure.surface_gradient_correction", true,
+             "renormalise the pressure gradient (Eq. 10) on free-surface particles, whose kernel is one-sided "
+             "(docs/numerics.md)"));
+  s.add(real("boundary.wall_clearance", "0.25",
+             "safeguard: closest approach of a fluid particle to a wall line, in spacings; 0 = off (docs/numerics.md)",
+             0.0, 0.5));
   s.add(word("pressure.operator_density", "reference", {"reference", "summation"},
              "density in the operators Eq. 10-13: rho0, or the summation density of Eq. 8"));
 
@@ -193,6 +199,8 @@ CaseSetup build_case(const io::Parameters& p) {
   c.max_failed_solves = static_cast<int>(p.integer("pressure.max_failed_solves"));
   s.free_surface_threshold = p.real("pressure.free_surface_threshold");
   s.background_pressure = p.boolean("pressure.background_pressure");
+  s.surface_gradient_correction = p.boolean("pressure.surface_gradient_correction");
+  s.wall_clearance = p.real("boundary.wall_clearance");
   s.operator_density =
       p.string("pressure.operator_density") == "summation" ? OperatorDensity::summation : OperatorDensity::reference;
   s.cfl = p.real("time.cfl");

@@ -24,7 +24,7 @@ void add_walls(Scene& scene, const std::vector<Piece>& chain, bool closed, Real 
   for (const auto& b : pts) {
     const auto mirror = b.mirror < 0 ? -1 : static_cast<std::int32_t>(base + static_cast<std::size_t>(b.mirror));
     scene.particles.add(b.x, Vec2::Zero(), rho0 * b.volume, rho0, b.is_wall ? Kind::wall : Kind::dummy, b.body,
-                        mirror);
+                        mirror, b.normal);
   }
 }
 

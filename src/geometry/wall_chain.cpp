@@ -80,7 +80,9 @@ std::vector<BoundaryPoint> generate_walls(const std::vector<Piece>& chain, bool 
       int body = pc.body;
       if (k == n && (closed || i + 1 < np)) body = chain[joint_owner(i)].body;  // a joint
       wall_index[i][k] = static_cast<int>(out.size());
-      out.push_back({pc.point(static_cast<Real>(k) / n), 0.0, true, body, -1});
+      Vec2 nrm = pc.normal(static_cast<Real>(k) / n);
+      if (k == n && (closed || i + 1 < np)) nrm = (nrm + chain[(i + 1) % np].normal(0.0)).normalized();
+      out.push_back({pc.point(static_cast<Real>(k) / n), 0.0, true, body, -1, nrm});
     }
   }
   for (std::size_t i = 0; i < np; ++i) {
@@ -106,7 +108,7 @@ std::vector<BoundaryPoint> generate_walls(const std::vector<Piece>& chain, bool 
         // Along an arc the column spacing scales with the radius of the layer.
         Real along = 2.0 * spacing;
         if (pc.kind == Piece::Kind::arc) along *= (xd - pc.centre).norm() / pc.radius;
-        out.push_back({xd, along * dx, false, out[w].body, w});
+        out.push_back({xd, along * dx, false, out[w].body, w, Vec2::Zero()});
       }
     }
   }
@@ -123,7 +125,7 @@ std::vector<BoundaryPoint> generate_walls(const std::vector<Piece>& chain, bool 
     const Vec2 c = out[w].x;
     for (int a = 1; a <= s.dummy_layers; ++a)
       for (int b = 1; b <= s.dummy_layers; ++b)
-        out.push_back({c + ((a - 0.5) * dx) * n1 + ((b - 0.5) * dx) * n2, dx * dx, false, out[w].body, w});
+        out.push_back({c + ((a - 0.5) * dx) * n1 + ((b - 0.5) * dx) * n2, dx * dx, false, out[w].body, w, Vec2::Zero()});
   }
   return out;
 }

@@ -139,7 +139,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     diag.open(opt.out_dir / "diagnostics.csv");
     if (!diag) throw OutputError("cannot write '" + (opt.out_dir / "diagnostics.csv").string() + "'");
     diag << "step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
-            "fluid_volume,free_surface_particles,wall_time\n";
+            "fluid_volume,free_surface_particles,wall_contacts,wall_time\n";
   }
   auto save_frame = [&]() {
     if (!files) return;
@@ -177,6 +177,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     }
     if (sim.steps() == 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
     iter_total += r.iterations;
+    sum.wall_contacts += r.wall_contacts;
     sum.max_iterations = std::max(sum.max_iterations, r.iterations);
     if (!r.converged) {
       ++sum.failed_solves;
@@ -215,7 +216,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       const auto d = measure(sim.particles());
       diag << sim.steps() << ',' << sim.time() << ',' << turn_angle(c.turn, sim.time()) << ',' << r.dt << ','
            << r.iterations << ',' << r.residual << ',' << (r.converged ? 1 : 0) << ',' << d.ke << ',' << d.vmax << ','
-           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << seconds_since(t_start)
+           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << r.wall_contacts << ',' << seconds_since(t_start)
            << '\n';
     }
     const bool at_frame = sim.time() >= next_frame - eps;

@@ -1,5 +1,6 @@
 #include "isph/scheme/simulation.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -104,6 +105,7 @@ void Simulation<D>::move_boundaries(Real t) {
     const Body& b = bodies_[p_.body[i]];
     p_.x[i] = b.position_at(p_.x0[i], t);
     p_.v[i] = b.velocity_at(p_.x[i], t);
+    p_.n[i] = b.direction_at(p_.n0[i], t);
   }
 }
 
@@ -163,11 +165,30 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
     // are Dirichlet p = 0; a dummy particle takes its wall particle's pressure
     // (homogeneous Neumann, paper section 5.1), so it is folded into that column.
     int rows = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      // A wall particle with no dummy column carries no mass and no equation.
-      is_unknown_[i] = is_fluid_[i] ? !p_.free_surface[i] : (p_.kind[i] == Kind::wall && group_end(i) > 0);
-      unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      if (is_fluid_[i]) {
+        is_unknown_[i] = !p_.free_surface[i];
+        continue;
+      }
+      // A wall particle with no dummy column carries no mass and no equation. A wall
+      // group whose fluid neighbours are all on the free surface is on the free surface
+      // itself (p = 0): its only couplings would be Dirichlet ones, and p = rhs / diag
+      // from a handful of surface particles is noise that splashes them off the wall.
+      bool wet = false;
+      if (p_.kind[i] == Kind::wall && group_end(i) > 0) {
+        for (auto g = group_begin(i); g < group_end(i) && !wet; ++g) {
+          const auto q = group_member(i, g);
+          for (auto e = nl_.begin(q); e < nl_.end(q) && !wet; ++e) {
+            const auto j = nl_.indices[e];
+            wet = is_fluid_[j] && !p_.free_surface[j];
+          }
+        }
+      }
+      is_unknown_[i] = wet;
     }
+    for (std::size_t i = 0; i < n; ++i) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
     // The divergence is needed at every particle of an unknown's group.
     for (std::size_t i = 0; i < n; ++i)
       want_div_[i] = is_unknown_[i] || (p_.kind[i] == Kind::dummy && is_unknown_[p_.mirror[i]]);
@@ -298,6 +319,31 @@ template <class K>
 void Simulation<D>::correct_with(const K& k, Real dt) {
   ops::pressure_gradient<D>(k, p_.x, p_.p, report_.p_background, p_.m, rho_op_, nl_, is_fluid_, acc_);
   const auto n = static_cast<std::int64_t>(p_.size());
+  if (s_.surface_gradient_correction) {
+    // On a free-surface particle p_i = 0, so Eq. 10 is sum_j V_j p_j grad W_ij / rho:
+    // the gradient of p over a kernel that the surface cuts in half, which gives about
+    // half the true gradient and lets the surface layer fall through the fluid. There
+    // the sum is renormalised (Bonet & Lok 1999) with M = sum_j V_j (x_j - x_i) (x)
+    // grad_i W_ij, which makes it exact for a linear pressure; elsewhere Eq. 10 stands.
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (!is_fluid_[i] || !p_.free_surface[i]) continue;
+      Eigen::Matrix<Real, D, D> M = Eigen::Matrix<Real, D, D>::Zero();
+      Vec<D> g = Vec<D>::Zero();
+      for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
+        const auto j = nl_.indices[q];
+        const Vec<D> rij = p_.x[i] - p_.x[j];
+        const Vec<D> gw = grad_W<K, D>(k, rij, rij.norm());
+        const Real Vj = p_.m[j] / rho_op_[j];
+        M.noalias() -= Vj * rij * gw.transpose();
+        g += (Vj * (p_.p[j] - p_.p[i])) * gw;
+      }
+      // A particle with too few neighbours (a splash) has no reliable M: keep Eq. 10.
+      const Real det = M.determinant();
+      if (!(det > 0.05)) continue;
+      acc_[i] = M.transpose().inverse() * g / rho_op_[i];
+    }
+  }
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)
     if (is_fluid_[i]) p_.v[i] = v_star_[i] - dt * acc_[i];  // Eq. 6, from v* (the printed v^n is a misprint)
@@ -316,6 +362,34 @@ void Simulation<D>::advect(Real dt) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)
     if (is_fluid_[i]) p_.x[i] += (0.5 * dt) * (p_.v[i] + v_old_[i]);
+}
+
+template <int D>
+void Simulation<D>::keep_off_walls() {
+  StageTimer timer(times_.advect);
+  const Real dmin = s_.wall_clearance * s_.dx;
+  const Real reach = 0.5 * s_.dx;  // tangential: wall particles stand dx/2 apart
+  const auto n = static_cast<std::int64_t>(p_.size());
+  std::int64_t count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!is_fluid_[i]) continue;
+    bool moved = false;
+    for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
+      const auto j = nl_.indices[q];
+      if (p_.kind[j] != Kind::wall) continue;
+      const Vec<D>& nj = p_.n[j];
+      const Vec<D> r = p_.x[i] - p_.x[j];
+      const Real d = r.dot(nj);  // < 0 on the fluid side
+      if (d <= -dmin || (r - d * nj).norm() > reach) continue;
+      p_.x[i] -= (d + dmin) * nj;
+      const Real vn = (p_.v[i] - p_.v[j]).dot(nj);
+      if (vn > 0.0) p_.v[i] -= vn * nj;
+      moved = true;
+    }
+    count += moved;
+  }
+  report_.wall_contacts = static_cast<std::size_t>(count);
 }
 
 template <int D>
@@ -339,6 +413,7 @@ StepReport Simulation<D>::advance(Real dt) {
   solve_pressure(dt);
   correct(dt);
   advect(dt);
+  if (s_.wall_clearance > 0.0) keep_off_walls();
   t_ += dt;
   ++step_;
 

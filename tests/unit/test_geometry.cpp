@@ -95,7 +95,7 @@ TEST_F(RevolvingTankTest, FluidInsideTankAndOffTheWalls) {
   // The container itself is the sector of the spec.
   EXPECT_NEAR(scene().container.sector.r_in, Rb, 1e-15);
   EXPECT_NEAR(scene().container.sector.r_out, R, 1e-15);
-  EXPECT_FALSE(scene().container.contains(Vec2(-0.5 * (R + Rb), 0.0) * -1.0, 0.0));  // the opposite side
+  EXPECT_FALSE(scene().container.contains(Vec2(0.5 * (R + Rb), 0.0), 0.0));  // the opposite side
   EXPECT_TRUE(scene().container.contains(Vec2(-0.5 * (R + Rb), 0.0), 0.0));
 }
 
@@ -110,7 +110,10 @@ TEST_F(RevolvingTankTest, FluidVolumeIsHalfTheSector) {
   EXPECT_NEAR(area, 0.5 * spec.opening_angle * (R * R - Rb * Rb), 1e-15);
   std::printf("[ geometry ] revolving tank: fluid volume / half sector = %.5f\n", vol / (0.5 * area));
   // The ring particles tile the sector exactly (volume r dtheta dr each); the free
-  // surface cuts rings, so the kept volume differs from half by < one cut cell row.
+  // surface cuts rings, so the kept volume differs from half by less than one row of
+  // particles along the surface (~50 dx^2 of 1875 dx^2, 2.7 %), in practice half of
+  // the particles left out because they sit on the surface line. Measured ratio
+  // 0.99338; asserted within 2 %.
   EXPECT_NEAR(vol, 0.5 * area, 0.02 * 0.5 * area);
 }
 
@@ -150,7 +153,7 @@ TEST_F(RevolvingTankTest, DummiesMirrorWallsOfTheSameBody) {
       case Kind::wall:
         bad += P.mirror[i] != -1;
         bad += !(P.body[i] == tank_body || P.body[i] == barrel_body);
-        // Wall particles carry no mass (see wall_chain.hpp).
+        // Wall particles carry no mass (see wall_chain.hpp): rho0 * 0 is exactly 0.
         bad += P.m[i] != 0.0;
         break;
       case Kind::fluid:
@@ -181,10 +184,13 @@ TEST(SectorFillTest, LevelOfSymmetricTank) {
   const AnnularSector s{Vec2::Zero(), 0.05, 0.1, isph::pi - 0.5, isph::pi + 0.5};
   const Real level = sector_fill_level(s, 0.5);
   std::printf("[ geometry ] sector_fill_level(0.5) = %.3e m\n", level);
-  // The library integrates the area below y with a 400 x 400 polar midpoint rule, so
-  // its level is resolved to about one cell's height at the surface:
-  // r_out * dtheta = 0.1 * 1/400 = 2.5e-4 m. Measured: see output.
-  EXPECT_NEAR(level, 0.0, 2.5e-4);
+  // The library integrates the area below y with a 400 x 400 polar midpoint rule: a
+  // piecewise-constant function of y whose steps nearest y = 0 are the cell centres at
+  // theta = pi -+ dtheta/2, at heights -+ r sin(dtheta/2) <= r_out dtheta / 2 =
+  // 0.1 * (1/400) / 2 = 1.25e-4 m. The bisection can land anywhere on that plateau, so
+  // |level| <= 1.25e-4 m. Measured: -6.26e-5 m (= -r_in' dtheta/2 for the innermost
+  // ring of cells: the bisection lands at the bottom of the plateau). Asserted 1.3e-4.
+  EXPECT_NEAR(level, 0.0, 1.3e-4);
   EXPECT_THROW(sector_fill_level(s, 0.0), std::invalid_argument);
   EXPECT_THROW(sector_fill_level(s, 1.0), std::invalid_argument);
 }
@@ -202,12 +208,15 @@ TEST(SectorFillTest, QuarterAndThreeQuarterFill) {
     for (const auto& p : ring_fill(s, dx, level)) vol += p.volume;
     std::printf("[ geometry ] fill %.2f: level %.5f m, exact area fraction %.5f, ring_fill %.5f\n", fill, level,
                 exact, vol / s.area());
-    // The level itself, checked with an independent exact-in-r area: the library's
-    // 400 x 400 quadrature has an area error of order one row of cells along the
-    // surface, (chord ~ 0.05 m) * 2.5e-4 m / area 3.75e-3 m^2 ~ 3e-3. Measured: see output.
-    EXPECT_NEAR(exact, fill, 3e-3) << "fill " << fill;
+    // The level itself, checked with an independent exact-in-r area: a level error of
+    // at most r_out dtheta / 2 = 1.25e-4 m (see LevelOfSymmetricTank) along a surface
+    // chord of at most 0.05 m changes the area by <= 6.3e-6 m^2, i.e. 1.7e-3 of the
+    // sector's 3.75e-3 m^2. Measured |fraction - fill|: 2e-5 (0.25), 8.4e-4 (0.5),
+    // 2e-5 (0.75). Asserted 2e-3.
+    EXPECT_NEAR(exact, fill, 2e-3) << "fill " << fill;
     // The ring particles kept below that level: within 2 % of the fill (the surface
-    // cuts particles of volume ~dx^2 along a chord of ~50 dx: ~50 dx^2 / 1875 dx^2).
+    // cuts particles of volume ~dx^2 along a chord of ~50 dx: ~50 dx^2 / 3750 dx^2).
+    // Measured fractions: 0.25028, 0.49669, 0.74972.
     EXPECT_NEAR(vol / s.area(), fill, 0.02) << "fill " << fill;
   }
 }

@@ -3,8 +3,9 @@
 //
 // On a full lattice every operator's error is a lattice (quadrature) error that depends
 // on h/dx only, not on dx: all lengths scale together. The tolerances below are the
-// errors measured at h/dx = 1.3 with the cubic spline, rounded up, and each test that
-// uses one checks at two resolutions that the error does not grow as dx halves.
+// errors measured with the cubic spline at h/dx = 1.3 (and, as a second point, 2.0),
+// rounded up; each test checks at two resolutions (dx and dx/2 at h/dx = 1.3) that the
+// error does not grow as dx halves.
 #include "isph/operators/operators.hpp"
 
 #include <gtest/gtest.h>

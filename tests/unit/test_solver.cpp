@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -141,6 +142,8 @@ struct SolverCase {
   SolverType type;
   const char* name;
 };
+
+void PrintTo(const SolverCase& c, std::ostream* os) { *os << c.name; }
 
 class SolverTest : public ::testing::TestWithParam<SolverCase> {};
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "isph/case/case.hpp"
 #include "isph/run/runner.hpp"
@@ -25,11 +26,9 @@ RunSummary run(const std::string& name, const std::vector<std::string>& sets, Re
 }  // namespace
 
 // The paper's case, a quarter turn at a coarse spacing (dx = 2.5 mm, 300 fluid
-// particles): nothing diverges, the solver converges at every step, and no fluid
-// particle crosses a wall line of the tank (barrel arc, side walls, bottom) by more
-// than half a spacing at any step. Measured and not yet asserted (open defects, see
-// docs/numerics.md): a few particle-steps cross a wall line by less than dx/2, and
-// the summation-density volume drifts by about -5 % over the quarter turn.
+// particles): nothing diverges, the solver converges at every step, every fluid
+// particle is inside the tank (barrel arc, side walls, bottom) at every step, and the
+// fluid volume sum m/rho stays within 2 %.
 TEST(RevolvingTank, QuarterTurnCoarseStaysInTheTank) {
   const Real quarter = 0.5 * pi / 1.5;
   std::int64_t checked = 0;
@@ -40,13 +39,8 @@ TEST(RevolvingTank, QuarterTurnCoarseStaysInTheTank) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != Kind::fluid) continue;
       finite = finite && p.x[i].allFinite() && p.v[i].allFinite() && std::isfinite(p.p[i]);
-      // Inside the barrel arc, the side walls and the bottom, in the tank's own frame,
-      // with half a spacing of slack across a wall line.
-      bool out = !c.scene.container.contains(p.x[i], sim.time());
-      const Real d = 0.5 * c.scheme.dx;
-      for (const Vec2& e : {Vec2(d, 0), Vec2(-d, 0), Vec2(0, d), Vec2(0, -d)})
-        out = out && !c.scene.container.contains(p.x[i] + e, sim.time());
-      outside += out;
+      // Inside the barrel arc, the side walls and the bottom, in the tank's own frame.
+      outside += !c.scene.container.contains(p.x[i], sim.time());
     }
     ++checked;
   };
@@ -55,18 +49,15 @@ TEST(RevolvingTank, QuarterTurnCoarseStaysInTheTank) {
   EXPECT_GT(checked, 100);
   EXPECT_EQ(outside, 0u) << "fluid particle-steps outside the tank";
   EXPECT_EQ(s.failed_solves, 0);
-  std::printf("fluid volume change over the quarter turn: %+.2f %%\n", 100.0 * (s.final_volume / s.initial_volume - 1.0));
+  EXPECT_NEAR(s.final_volume / s.initial_volume, 1.0, 0.02);
+  std::printf("fluid volume change %+.2f %%, wall safeguard used in %lld particle-steps\n",
+              100.0 * (s.final_volume / s.initial_volume - 1.0), static_cast<long long>(s.wall_contacts));
 }
 
-// The first projection in a tank at rest: the pressure Poisson equation with the
-// dummy-particle Neumann walls must produce the hydrostatic pressure rho g H at the
-// bottom wall (within 3 %), away from the corners.
-TEST(Hydrostatic, FirstProjectionGivesHydrostaticBottomPressure) {
-  const auto params = load_case("hydrostatic", {});
-  const auto setup = build_case(params);
-  Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
-  sim.advance(sim.stable_time_step());
-  const auto& p = sim.particles();
+namespace {
+
+/// Mean pressure of the bottom wall particles away from the corners.
+Real bottom_pressure(const Particles<2>& p) {
   Real sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -75,7 +66,39 @@ TEST(Hydrostatic, FirstProjectionGivesHydrostaticBottomPressure) {
       ++n;
     }
   }
-  ASSERT_GT(n, 10);
-  const Real rho_g_h = 1000.0 * 9.81 * 0.05;
-  EXPECT_NEAR(sum / n / rho_g_h, 1.0, 0.03);
+  return n > 10 ? sum / n : std::numeric_limits<Real>::quiet_NaN();
+}
+
+}  // namespace
+
+// The first projection in a tank at rest: the pressure Poisson equation with the
+// dummy-particle Neumann walls must produce the hydrostatic pressure rho g H at the
+// bottom wall (within 3 %), away from the corners.
+TEST(Hydrostatic, FirstProjectionGivesHydrostaticBottomPressure) {
+  const auto setup = build_case(load_case("hydrostatic", {}));
+  Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
+  sim.advance(sim.stable_time_step());
+  const Real rho_g_h = setup.scheme.rho0 * 9.81 * 0.05;
+  EXPECT_NEAR(bottom_pressure(sim.particles()) / rho_g_h, 1.0, 0.03);
+}
+
+// The tank at rest for 1 s (glycerol, dx = 2 mm): the bottom pressure stays within
+// 3 % of rho g H and every fluid particle is slower than 1 % of sqrt(g H).
+TEST(Hydrostatic, StaysAtRestForOneSecond) {
+  const auto params = load_case("hydrostatic", {});
+  const auto setup = build_case(params);
+  Real bottom = 0.0, vmax = 0.0;
+  RunOptions opt;
+  opt.progress = false;
+  opt.on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    bottom = bottom_pressure(sim.particles());
+    vmax = 0.0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      if (sim.particles().kind[i] == Kind::fluid) vmax = std::max(vmax, sim.particles().v[i].norm());
+  };
+  const auto s = run_case(setup, params, opt);
+  EXPECT_EQ(s.failed_solves, 0);
+  const Real H = 0.05, g = 9.81;
+  EXPECT_NEAR(bottom / (setup.scheme.rho0 * g * H), 1.0, 0.03);
+  EXPECT_LT(vmax, 0.01 * std::sqrt(g * H));
 }

@@ -49,6 +49,8 @@ struct Body {
   VelocityLaw velocity;
 
   [[nodiscard]] Vec2 position_at(const Vec2& x0, Real t) const { return position.position(x0, t); }
+  /// A direction fixed in the body (a wall normal), at time t.
+  [[nodiscard]] Vec2 direction_at(const Vec2& d0, Real t) const { return rotate(d0, position.angle(t)); }
   [[nodiscard]] Vec2 velocity_at(const Vec2& x, Real t) const;
 };
 

@@ -39,6 +39,7 @@ struct BoundaryPoint {
   bool is_wall;
   int body;
   int mirror;  ///< dummy: index (into the generated list) of its wall particle; wall: -1
+  Vec2 normal = Vec2::Zero();  ///< wall: unit outward normal (at a joint, the bisector); dummy: zero
 };
 
 struct WallSettings {

@@ -37,12 +37,15 @@ struct Particles {
   std::vector<std::int32_t> mirror;  ///< dummy: the wall particle whose pressure it copies; else -1
   std::vector<std::uint8_t> free_surface;  ///< 1 if on the free surface (p = 0 Dirichlet)
   std::vector<std::int64_t> id;      ///< stable particle id
+  std::vector<Vec<D>> n0;   ///< wall particles: unit outward normal at t = 0 (zero otherwise)
+  std::vector<Vec<D>> n;    ///< wall particles: the normal now
 
   [[nodiscard]] std::size_t size() const { return x.size(); }
 
   /// Appends one particle and returns its index.
   std::size_t add(const Vec<D>& pos, const Vec<D>& vel, Real mass, Real density, Kind k,
-                  std::int32_t body_index = -1, std::int32_t mirror_index = -1) {
+                  std::int32_t body_index = -1, std::int32_t mirror_index = -1,
+                  const Vec<D>& normal = Vec<D>::Zero()) {
     const std::size_t i = x.size();
     x.push_back(pos);
     v.push_back(vel);
@@ -55,13 +58,15 @@ struct Particles {
     mirror.push_back(mirror_index);
     free_surface.push_back(0);
     id.push_back(static_cast<std::int64_t>(i));
+    n0.push_back(normal);
+    n.push_back(normal);
     return i;
   }
 
   [[nodiscard]] std::size_t count(Kind k) const {
-    std::size_t n = 0;
-    for (Kind q : kind) n += (q == k);
-    return n;
+    std::size_t c = 0;
+    for (Kind q : kind) c += (q == k);
+    return c;
   }
 };
 

@@ -31,6 +31,7 @@ struct RunSummary {
   int max_iterations = 0;
   double mean_iterations = 0.0;
   int failed_solves = 0;
+  std::int64_t wall_contacts = 0;  ///< particle-steps in which the wall safeguard acted
   Real initial_volume = 0.0, final_volume = 0.0;  ///< sum m / rho over the fluid
 };
 

@@ -36,6 +36,10 @@ struct SchemeSettings {
   SourceTerm source = SourceTerm::divergence_free;
   OperatorDensity operator_density = OperatorDensity::reference;
   Real free_surface_threshold = 0.95;  ///< fraction of rho0 below which a particle is on the free surface
+  /// Closest approach of a fluid particle to a wall line, in dx (0: no safeguard).
+  Real wall_clearance = 0.25;
+  /// Renormalise the pressure gradient on free-surface particles (see correct()).
+  bool surface_gradient_correction = true;
   bool background_pressure = false;    ///< Hu & Adams (2009), section 2.5 (off by default, see docs/numerics.md)
   linalg::SolverSettings solver;
   Real cfl = 0.25;            ///< Eq. 14, velocity term

@@ -20,6 +20,7 @@ struct StepReport {
   std::size_t unknowns = 0;
   std::size_t free_surface = 0;  ///< fluid particles flagged free surface
   Real p_background = 0.0;
+  std::size_t wall_contacts = 0;  ///< fluid particles put back off a wall line this step
 };
 
 /// Wall-clock seconds spent in each stage, summed over steps.
@@ -54,6 +55,11 @@ class Simulation {
   void solve_pressure(Real dt);    ///< div((1/rho) grad p) = div v* / dt, Eq. 5, 11, 13
   void correct(Real dt);           ///< v^{n+1} = v* - dt (1/rho) grad p, Eq. 6, 10
   void advect(Real dt);            ///< r^{n+1} = r^n + dt (v^{n+1} + v^n) / 2, Eq. 7
+  /// A safeguard, not part of the paper's scheme: a fluid particle that has come closer
+  /// than wall_clearance * dx to a wall line (or crossed it) is put back at that
+  /// distance and loses its velocity into the wall, relative to the wall. Particles at
+  /// their normal distance (dx/2 and more) are untouched; every use is counted.
+  void keep_off_walls();
 
   [[nodiscard]] Real time() const { return t_; }
   [[nodiscard]] std::int64_t steps() const { return step_; }
