@@ -1,6 +1,8 @@
 #include "isph/io/atomic_file.hpp"
 
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,25 +23,9 @@ using isph::io::write_file_atomic;
 namespace {
 
 /// A fresh directory per test, removed afterwards, so tests can count its entries.
-class AtomicFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("isph_atomic_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+class AtomicFileTest : public isph::test::TempDirTest {};
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using isph::test::read_all;
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;

@@ -2,6 +2,8 @@
 
 #include <cairo.h>
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -25,24 +27,9 @@ using isph::io::write_png;
 
 namespace {
 
-class PictureTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("isph_png_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+class PictureTest : public isph::test::TempDirTest {};
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using isph::test::read_all;
 
 std::uint32_t be32(const std::string& s, std::size_t at) {
   std::uint32_t v = 0;

@@ -1,6 +1,8 @@
 #include "isph/io/vtk.hpp"
 
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <unistd.h>
 
 #include <bit>
@@ -27,24 +29,9 @@ using isph::io::write_vtp;
 
 namespace {
 
-class VtkTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("isph_vtk_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+class VtkTest : public isph::test::TempDirTest {};
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using isph::test::read_all;
 
 std::string attribute(const std::string& element, const std::string& name) {
   const std::regex re("\\b" + name + "=\"([^\"]*)\"");
