@@ -134,6 +134,10 @@ io::Schema make_schema() {
   s.add(flag("pressure.surface_gradient_correction", true,
              "renormalise the pressure gradient (Eq. 10) on free-surface particles, whose kernel is one-sided "
              "(docs/numerics.md)"));
+  s.add(real("pressure.surface_correction_min_det", "0.05",
+             "the free-surface correction is skipped where det M is below this (a particle with too few "
+             "neighbours)",
+             0.0, 1.0));
   s.add(real("boundary.wall_clearance", "0.25",
              "safeguard: closest approach of a fluid particle to a wall line, in spacings; 0 = off (docs/numerics.md)",
              0.0, 0.5));
@@ -200,6 +204,7 @@ CaseSetup build_case(const io::Parameters& p) {
   s.free_surface_threshold = p.real("pressure.free_surface_threshold");
   s.background_pressure = p.boolean("pressure.background_pressure");
   s.surface_gradient_correction = p.boolean("pressure.surface_gradient_correction");
+  s.surface_correction_min_det = p.real("pressure.surface_correction_min_det");
   s.wall_clearance = p.real("boundary.wall_clearance");
   s.operator_density =
       p.string("pressure.operator_density") == "summation" ? OperatorDensity::summation : OperatorDensity::reference;

@@ -192,7 +192,11 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
     // The divergence is needed at every particle of an unknown's group.
     for (std::size_t i = 0; i < n; ++i)
       want_div_[i] = is_unknown_[i] || (p_.kind[i] == Kind::dummy && is_unknown_[p_.mirror[i]]);
-    ops::velocity_divergence<D>(k, p_.x, v_star_, p_.m, rho_op_, nl_, want_div_, div_);
+    // At a boundary particle only its fluid neighbours count, as in the Laplacian: the
+    // velocity jump between two bodies (the turning tank's dummies beside the barrel's at
+    // rest) is not a source of the fluid's pressure. Counted, it gave the corner wall
+    // groups, which touch few fluid particles, pressures of -90 kPa.
+    ops::velocity_divergence<D>(k, p_.x, v_star_, p_.m, rho_op_, nl_, want_div_, div_, &is_fluid_);
 
     capacity_.assign(static_cast<std::size_t>(rows), 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -340,7 +344,7 @@ void Simulation<D>::correct_with(const K& k, Real dt) {
       }
       // A particle with too few neighbours (a splash) has no reliable M: keep Eq. 10.
       const Real det = M.determinant();
-      if (!(det > 0.05)) continue;
+      if (!(det > s_.surface_correction_min_det)) continue;
       acc_[i] = M.transpose().inverse() * g / rho_op_[i];
     }
   }

@@ -40,19 +40,23 @@ Real interpolate(const K& kernel, const Vec<D>& xi, const std::vector<Vec<D>>& x
 }
 
 /// Eq. 11: div v_i = -(1/rho_i) sum_j m_j (v_i - v_j) . grad_i W_ij. Only the rows
-/// with `want[i]` are computed (the others are left untouched).
+/// with `want[i]` are computed (the others are left untouched). With `only_from`, row i
+/// sums only over the neighbours j with only_from[j] set, unless only_from[i] is set.
 template <int D, class K>
 void velocity_divergence(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<Vec<D>>& v,
                          const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
-                         const std::vector<std::uint8_t>& want, std::vector<Real>& div_out) {
+                         const std::vector<std::uint8_t>& want, std::vector<Real>& div_out,
+                         const std::vector<std::uint8_t>* only_from = nullptr) {
   const auto n = static_cast<std::int64_t>(x.size());
   div_out.resize(x.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     if (!want[i]) continue;
+    const bool all = only_from == nullptr || (*only_from)[i];
     Real s = 0.0;
     for (auto k = nl.begin(i); k < nl.end(i); ++k) {
       const auto j = nl.indices[k];
+      if (!all && !(*only_from)[j]) continue;
       const Vec<D> rij = x[i] - x[j];
       s += m[j] * (v[i] - v[j]).dot(grad_W<K, D>(kernel, rij, rij.norm()));
     }

@@ -40,6 +40,8 @@ struct SchemeSettings {
   Real wall_clearance = 0.25;
   /// Renormalise the pressure gradient on free-surface particles (see correct()).
   bool surface_gradient_correction = true;
+  /// The correction is skipped where det M is below this (too few neighbours to trust M).
+  Real surface_correction_min_det = 0.05;
   bool background_pressure = false;    ///< Hu & Adams (2009), section 2.5 (off by default, see docs/numerics.md)
   linalg::SolverSettings solver;
   Real cfl = 0.25;            ///< Eq. 14, velocity term
