@@ -138,6 +138,9 @@ io::Schema make_schema() {
              "the free-surface correction is skipped where det M is below this (a particle with too few "
              "neighbours)",
              0.0, 1.0));
+  s.add(flag("shifting.enabled", false,
+             "particle shifting (Lind et al. 2012); not part of the paper's scheme (docs/numerics.md)"));
+  s.add(real("shifting.coefficient", "2.0", "A in the shifting diffusion D = A h |v| dt", 0.0, 10.0));
   s.add(real("boundary.wall_clearance", "0.25",
              "safeguard: closest approach of a fluid particle to a wall line, in spacings; 0 = off (docs/numerics.md)",
              0.0, 0.5));
@@ -206,6 +209,8 @@ CaseSetup build_case(const io::Parameters& p) {
   s.surface_gradient_correction = p.boolean("pressure.surface_gradient_correction");
   s.surface_correction_min_det = p.real("pressure.surface_correction_min_det");
   s.wall_clearance = p.real("boundary.wall_clearance");
+  s.shifting = p.boolean("shifting.enabled");
+  s.shifting_coefficient = p.real("shifting.coefficient");
   s.operator_density =
       p.string("pressure.operator_density") == "summation" ? OperatorDensity::summation : OperatorDensity::reference;
   s.cfl = p.real("time.cfl");

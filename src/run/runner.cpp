@@ -76,6 +76,9 @@ void write_picture(const std::filesystem::path& file, const Simulation<2>& sim, 
   spec.bounds = {c.scene.view[0], c.scene.view[1], c.scene.view[2], c.scene.view[3]};
   spec.title = title;
   spec.colorbar_label = "speed [m/s]";
+  // A fixed colour range for a turning tank (0 to twice the wall speed at the barrel), so
+  // that the pictures of a run, and of runs at other speeds, compare at a glance.
+  if (c.turn.kind == MotionLaw::Kind::rotation) spec.vmax = 2.0 * std::abs(c.turn.omega) * c.scene.view[1];
   spec.particle_radius = 0.5 * c.scheme.dx;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] == Kind::wall) continue;  // the outlines draw the wall lines

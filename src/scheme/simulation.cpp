@@ -369,6 +369,44 @@ void Simulation<D>::advect(Real dt) {
 }
 
 template <int D>
+template <class K>
+void Simulation<D>::shift_with(const K& k, Real dt) {
+  const auto n = static_cast<std::int64_t>(p_.size());
+  const Real h = s_.h();
+  const Real w_dx = k.W(s_.dx);
+  const Real limit = 0.1 * s_.dx;
+  // Displacements first, from the positions after advection, then applied: every
+  // particle sees the same configuration.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    acc_[i] = Vec<D>::Zero();
+    if (!is_fluid_[i] || p_.free_surface[i]) continue;
+    Vec<D> grad_c = Vec<D>::Zero();
+    for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
+      const auto j = nl_.indices[q];
+      const Vec<D> rij = p_.x[i] - p_.x[j];
+      const Real r = rij.norm();
+      const Real f = k.W(r) / w_dx;
+      // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
+      grad_c += (p_.m[j] / s_.rho0 * (1.0 + 0.2 * f * f * f * f)) * grad_W<K, D>(k, rij, r);
+    }
+    Vec<D> d = -(s_.shifting_coefficient * h * p_.v[i].norm() * dt) * grad_c;
+    const Real len = d.norm();
+    if (len > limit) d *= limit / len;
+    acc_[i] = d;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid_[i]) p_.x[i] += acc_[i];
+}
+
+template <int D>
+void Simulation<D>::shift_particles(Real dt) {
+  StageTimer timer(times_.advect);
+  std::visit([&](const auto& k) { shift_with(k, dt); }, kernel_);
+}
+
+template <int D>
 void Simulation<D>::keep_off_walls() {
   StageTimer timer(times_.advect);
   const Real dmin = s_.wall_clearance * s_.dx;
@@ -417,6 +455,7 @@ StepReport Simulation<D>::advance(Real dt) {
   solve_pressure(dt);
   correct(dt);
   advect(dt);
+  if (s_.shifting) shift_particles(dt);
   if (s_.wall_clearance > 0.0) keep_off_walls();
   t_ += dt;
   ++step_;

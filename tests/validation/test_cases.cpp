@@ -54,6 +54,27 @@ TEST(RevolvingTank, QuarterTurnCoarseStaysInTheTank) {
               100.0 * (s.final_volume / s.initial_volume - 1.0), static_cast<long long>(s.wall_contacts));
 }
 
+// One full turn of the paper's case at the coarse spacing, in the inertial frame and
+// in the frame turning with the tank: every fluid particle inside the tank at every
+// step, every solve converged, the volume within 2 %.
+class FullTurn : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FullTurn, CoarseStaysInTheTankAndKeepsItsVolume) {
+  std::size_t outside = 0;
+  auto check = [&](const Simulation<2>& sim, const CaseSetup& c) {
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::fluid) outside += !c.scene.container.contains(p.x[i], sim.time());
+  };
+  const auto s = run("revolving-tank", {"discretisation.spacing=0.0025", std::string("revolving_tank.frame=") + GetParam()},
+                     -1.0, check);
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(s.failed_solves, 0);
+  EXPECT_NEAR(s.final_volume / s.initial_volume, 1.0, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Frames, FullTurn, ::testing::Values("inertial", "rotating"));
+
 namespace {
 
 /// Mean pressure of the bottom wall particles away from the corners.

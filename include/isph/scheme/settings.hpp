@@ -36,6 +36,9 @@ struct SchemeSettings {
   SourceTerm source = SourceTerm::divergence_free;
   OperatorDensity operator_density = OperatorDensity::reference;
   Real free_surface_threshold = 0.95;  ///< fraction of rho0 below which a particle is on the free surface
+  /// Particle shifting (Lind et al. 2012): off in the paper's scheme.
+  bool shifting = false;
+  Real shifting_coefficient = 2.0;  ///< A in D = A h |v| dt
   /// Closest approach of a fluid particle to a wall line, in dx (0: no safeguard).
   Real wall_clearance = 0.25;
   /// Renormalise the pressure gradient on free-surface particles (see correct()).

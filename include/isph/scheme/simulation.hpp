@@ -60,6 +60,10 @@ class Simulation {
   /// distance and loses its velocity into the wall, relative to the wall. Particles at
   /// their normal distance (dx/2 and more) are untouched; every use is counted.
   void keep_off_walls();
+  /// Particle shifting (Lind et al. 2012), not part of the paper's scheme: each interior
+  /// fluid particle moves by -D grad C, D = A h |v| dt, with C the kernel sum and its
+  /// tensile correction; particles on the free surface are not shifted.
+  void shift_particles(Real dt);
 
   [[nodiscard]] Real time() const { return t_; }
   [[nodiscard]] std::int64_t steps() const { return step_; }
@@ -100,6 +104,8 @@ class Simulation {
   void solve_pressure_with(const K& k, Real dt);
   template <class K>
   void correct_with(const K& k, Real dt);
+  template <class K>
+  void shift_with(const K& k, Real dt);
 
   Particles<D> p_;
   std::vector<Body> bodies_;
