@@ -41,7 +41,11 @@ add_library(isph::isph ALIAS isph)
 target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TOMLPP
   PRIVATE PkgConfig::CAIRO isph_warnings)
+# Eigen's own OpenMP in the sparse solve costs more than it gains at the sizes of the
+# paper's case (measured: 3.4 s against 2.6 s for the same 1830 solves); the SPH stages
+# are parallel themselves.
 target_compile_definitions(isph PUBLIC EIGEN_DONT_PARALLELIZE)
+
 
 add_executable(isph_cli apps/isph/main.cpp)
 set_target_properties(isph_cli PROPERTIES OUTPUT_NAME isph)

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace isph {
 
 template <int D>
@@ -99,26 +101,32 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out) con
   const auto n = static_cast<std::int64_t>(x.size());
   const Real r2 = radius_ * radius_;
   out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  // Pass 1 counts, pass 2 fills: each particle writes only its own slots, so the
-  // result does not depend on the thread count.
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    std::int64_t cnt = 0;
-    const Vec<D>& xi = x[i];
-    for_each_candidate(xi, [&](std::int32_t j) {
-      if (j != i && (xi - x[j]).squaredNorm() < r2) ++cnt;
-    });
-    out.offsets[i + 1] = cnt;
+  // One pass: each thread takes a contiguous block of particles (static schedule, in
+  // thread order) and appends their neighbours to its own buffer; the buffers are then
+  // concatenated in thread order. Every particle's list, and the whole CSR, is the same
+  // for any number of threads.
+#pragma omp parallel
+  {
+#pragma omp single
+    buffers_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    auto& buf = buffers_[static_cast<std::size_t>(omp_get_thread_num())];
+    buf.clear();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto before = buf.size();
+      const Vec<D>& xi = x[i];
+      for_each_candidate(xi, [&](std::int32_t j) {
+        if (j != i && (xi - x[j]).squaredNorm() < r2) buf.push_back(j);
+      });
+      out.offsets[i + 1] = static_cast<std::int64_t>(buf.size() - before);
+    }
   }
   for (std::int64_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    std::int64_t w = out.offsets[i];
-    const Vec<D>& xi = x[i];
-    for_each_candidate(xi, [&](std::int32_t j) {
-      if (j != i && (xi - x[j]).squaredNorm() < r2) out.indices[w++] = j;
-    });
+  std::size_t w = 0;
+  for (const auto& buf : buffers_) {
+    std::copy(buf.begin(), buf.end(), out.indices.begin() + static_cast<std::ptrdiff_t>(w));
+    w += buf.size();
   }
 }
 

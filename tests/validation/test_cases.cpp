@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <omp.h>
 
 #include "isph/case/case.hpp"
 #include "isph/run/runner.hpp"
@@ -74,6 +75,28 @@ TEST_P(FullTurn, CoarseStaysInTheTankAndKeepsItsVolume) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Frames, FullTurn, ::testing::Values("inertial", "rotating"));
+
+// The same case on 1 and on 2 threads gives the same particles, bit for bit: every
+// sum runs over a particle's own neighbours in a fixed order, with no atomics.
+TEST(Determinism, SameResultOnOneAndTwoThreads) {
+  const auto params = load_case("revolving-tank", {"discretisation.spacing=0.0025"});
+  const auto setup = build_case(params);
+  auto final_state = [&](int threads) {
+    omp_set_num_threads(threads);
+    Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
+    for (int k = 0; k < 200; ++k) sim.advance(sim.stable_time_step());
+    return sim.particles();
+  };
+  const int before = omp_get_max_threads();
+  const auto one = final_state(1);
+  const auto two = final_state(2);
+  omp_set_num_threads(before);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < one.size(); ++i)
+    differ += !(one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.p[i] == two.p[i]);
+  EXPECT_EQ(differ, 0u) << "particles whose state differs between 1 and 2 threads";
+}
 
 namespace {
 

@@ -17,6 +17,8 @@ template <int D>
 struct CubicSpline {
   Real h;
 
+  explicit CubicSpline(Real smoothing_length) : h(smoothing_length), norm_(sigma() / std::pow(h, D)) {}
+
   static constexpr Real support_factor = 2.0;
   [[nodiscard]] static constexpr Real sigma() {
     if constexpr (D == 1) return 2.0 / 3.0;
@@ -24,7 +26,7 @@ struct CubicSpline {
     return 1.0 / pi;
   }
   [[nodiscard]] Real support() const { return support_factor * h; }
-  [[nodiscard]] Real norm() const { return sigma() / std::pow(h, D); }
+  [[nodiscard]] Real norm() const { return norm_; }
 
   [[nodiscard]] Real W(Real r) const {
     const Real q = r / h;
@@ -45,6 +47,9 @@ struct CubicSpline {
     }
     return 0.0;
   }
+
+ private:
+  Real norm_;  ///< sigma_D / h^D, computed once
 };
 
 /// Wendland C2 (Wendland 1995) scaled to support 2h:
@@ -54,13 +59,15 @@ struct WendlandC2 {
   static_assert(D == 2 || D == 3, "Wendland C2 is defined here for 2D and 3D");
   Real h;
 
+  explicit WendlandC2(Real smoothing_length) : h(smoothing_length), norm_(sigma() / std::pow(h, D)) {}
+
   static constexpr Real support_factor = 2.0;
   [[nodiscard]] static constexpr Real sigma() {
     if constexpr (D == 2) return 7.0 / (4.0 * pi);
     return 21.0 / (16.0 * pi);
   }
   [[nodiscard]] Real support() const { return support_factor * h; }
-  [[nodiscard]] Real norm() const { return sigma() / std::pow(h, D); }
+  [[nodiscard]] Real norm() const { return norm_; }
 
   [[nodiscard]] Real W(Real r) const {
     const Real q = r / h;
@@ -74,6 +81,9 @@ struct WendlandC2 {
     const Real a = 1.0 - 0.5 * q;
     return norm() / h * (-5.0 * q) * a * a * a;
   }
+
+ private:
+  Real norm_;  ///< sigma_D / h^D, computed once
 };
 
 /// grad_i W(r_i - r_j) = dW/dr * r_ij / |r_ij|; zero at r = 0.

@@ -46,6 +46,7 @@ class CellList {
   std::vector<std::int64_t> cell_start_;  ///< CSR over cells
   std::vector<std::int32_t> sorted_;      ///< particle indices sorted by cell (stable)
   std::vector<std::int64_t> particle_cell_;
+  mutable std::vector<std::vector<std::int32_t>> buffers_;  ///< per-thread scratch of neighbors()
 };
 
 /// Brute-force reference used by the tests: O(N^2), never used in a simulation.
