@@ -97,7 +97,8 @@ void CellList<D>::for_each_candidate(const Vec<D>& p, F&& f) const {
 }
 
 template <int D>
-void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out) const {
+void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
+                            const std::vector<std::uint8_t>* full) const {
   const auto n = static_cast<std::int64_t>(x.size());
   const Real r2 = radius_ * radius_;
   out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
@@ -115,8 +116,9 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out) con
     for (std::int64_t i = 0; i < n; ++i) {
       const auto before = buf.size();
       const Vec<D>& xi = x[i];
+      const bool all = full == nullptr || (*full)[i];
       for_each_candidate(xi, [&](std::int32_t j) {
-        if (j != i && (xi - x[j]).squaredNorm() < r2) buf.push_back(j);
+        if (j != i && (all || (*full)[j]) && (xi - x[j]).squaredNorm() < r2) buf.push_back(j);
       });
       out.offsets[i + 1] = static_cast<std::int64_t>(buf.size() - before);
     }

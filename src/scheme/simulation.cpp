@@ -59,6 +59,31 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, Sche
     for (std::size_t i = 0; i < n; ++i)
       if (p_.kind[i] == Kind::dummy) group_members_[fill[p_.mirror[i]]++] = static_cast<std::int32_t>(i);
   }
+  // A wall particle between two dummy columns holds no unknown; its pressure (for output
+  // and loads) is the kernel-weighted mean of the wall particles of its body around it
+  // that do. The body is rigid, so the weights are fixed: computed once, from x0.
+  {
+    CellList<D> cells;
+    NeighborList nl;
+    cells.build(p_.x0, 2.0 * s_.h());
+    cells.neighbors(p_.x0, nl);
+    std::visit(
+        [&](const auto& k) {
+          between_offsets_.assign(1, 0);
+          for (std::size_t i = 0; i < n; ++i) {
+            if (p_.kind[i] != Kind::wall || group_end(i) > 0) continue;
+            between_walls_.push_back(static_cast<std::int32_t>(i));
+            for (auto q = nl.begin(i); q < nl.end(i); ++q) {
+              const auto j = nl.indices[q];
+              if (p_.kind[j] != Kind::wall || group_end(j) == 0 || p_.body[j] != p_.body[i]) continue;
+              between_sources_.push_back(j);
+              between_weights_.push_back(k.W((p_.x0[i] - p_.x0[j]).norm()));
+            }
+            between_offsets_.push_back(static_cast<std::int64_t>(between_sources_.size()));
+          }
+        },
+        kernel_);
+  }
   move_boundaries(t_);
 }
 
@@ -112,7 +137,9 @@ void Simulation<D>::move_boundaries(Real t) {
 template <int D>
 void Simulation<D>::update_neighbors() {
   cells_.build(p_.x, s_.h() * 2.0);
-  cells_.neighbors(p_.x, nl_);
+  // Boundary particles get only their fluid neighbours: no equation of the scheme
+  // couples two boundary particles, and this halves the pairs.
+  cells_.neighbors(p_.x, nl_, &is_fluid_);
 }
 
 template <int D>
@@ -122,13 +149,16 @@ void Simulation<D>::detect_free_surface() {
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    rho_op_[i] = s_.operator_density == OperatorDensity::summation ? p_.rho[i] : s_.rho0;
     // Only fluid particles can be on the free surface; a wall particle takes its
-    // pressure from the fluid next to it (and p = 0 when no fluid is near).
+    // pressure from the fluid next to it (and p = 0 when no fluid is near). Boundary
+    // particles carry the reference density (their lists hold only fluid neighbours).
     if (!is_fluid_[i]) {
+      p_.rho[i] = s_.rho0;
+      rho_op_[i] = s_.rho0;
       p_.free_surface[i] = 0;
       continue;
     }
+    rho_op_[i] = s_.operator_density == OperatorDensity::summation ? p_.rho[i] : s_.rho0;
     // Section 5.2 (after Shao 2012): the summation density of Eq. 8 has dropped
     // below the threshold.
     p_.free_surface[i] = p_.rho[i] < limit;
@@ -291,21 +321,13 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
     if (p_.kind[i] == Kind::dummy) p_.p[i] = p_.p[p_.mirror[i]];
   // A wall particle between two dummy columns takes the kernel-weighted mean of the
   // wall particles around it that hold an unknown (for output and loads only).
-  {
-    const auto ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < ni; ++i) {
-      if (p_.kind[i] != Kind::wall || group_end(i) > 0) continue;
-      Real sw = 0.0, sp = 0.0;
-      for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
-        const auto j = nl_.indices[q];
-        if (p_.kind[j] != Kind::wall || group_end(j) == 0) continue;
-        const Real w = k.W((p_.x[i] - p_.x[j]).norm());
-        sw += w;
-        sp += w * p_.p[j];
-      }
-      p_.p[i] = sw > 0.0 ? sp / sw : 0.0;
+  for (std::size_t a = 0; a + 1 < between_offsets_.size(); ++a) {
+    Real sw = 0.0, sp = 0.0;
+    for (auto e = between_offsets_[a]; e < between_offsets_[a + 1]; ++e) {
+      sw += between_weights_[e];
+      sp += between_weights_[e] * p_.p[between_sources_[e]];
     }
+    p_.p[between_walls_[a]] = sw > 0.0 ? sp / sw : 0.0;
   }
   report_.free_surface = nfs;
   // Hu & Adams (2009), section 2.5: where negative pressure appears, the pressure

@@ -29,8 +29,11 @@ class CellList {
   /// reused, so a time loop does not allocate once the sizes have settled.
   void build(const std::vector<Vec<D>>& x, Real radius);
 
-  /// All pairs closer than `radius` (strictly), for every particle.
-  void neighbors(const std::vector<Vec<D>>& x, NeighborList& out) const;
+  /// All pairs closer than `radius` (strictly), for every particle. With `full`, a
+  /// particle i without full[i] gets only the neighbours j with full[j] (the boundary
+  /// particles of an SPH scheme need only their fluid neighbours).
+  void neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
+                 const std::vector<std::uint8_t>* full = nullptr) const;
 
   [[nodiscard]] Real radius() const { return radius_; }
   [[nodiscard]] std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }

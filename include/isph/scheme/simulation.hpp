@@ -121,6 +121,10 @@ class Simulation {
   std::vector<Vec<D>> v_old_, v_star_, acc_;
   std::vector<Real> rho_op_, div_;
   std::vector<std::uint8_t> is_fluid_, is_unknown_, want_div_;
+  // Wall particles between dummy columns: their pressure sources and fixed weights (CSR).
+  std::vector<std::int32_t> between_walls_, between_sources_;
+  std::vector<std::int64_t> between_offsets_;
+  std::vector<Real> between_weights_;
   // Pressure groups: a wall particle (member 0) and the dummies that copy its pressure.
   std::vector<std::int64_t> group_offsets_;
   std::vector<std::int32_t> group_members_;
