@@ -290,7 +290,7 @@ Layout make_layout(cairo_t* cr, const PictureSpec& spec, double lo, double hi) {
     L.xticks = make_ticks(xmin, xmax, xstep);
     L.yticks = make_ticks(ymin, ymax, ystep);
 
-    // A wide, flat domain would give a stubby colour bar; keep it at least half
+    // A wide, flat domain would give a very short colour bar; keep it at least half
     // the available height.
     L.bar_height = std::min(std::max(fr.height, 0.5 * avail_h), avail_h);
     L.bar_top = fr.top + 0.5 * (fr.height - L.bar_height);

@@ -132,10 +132,12 @@ TEST(Hydrostatic, StaysAtRestForOneSecond) {
   const auto params = load_case("hydrostatic", {});
   const auto setup = build_case(params);
   Real bottom = 0.0, vmax = 0.0;
+  Simulation<2>::Load load;
   RunOptions opt;
   opt.progress = false;
   opt.on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
     bottom = bottom_pressure(sim.particles());
+    load = sim.load_on_body(0, Vec2(0.05, 0.0));
     vmax = 0.0;
     for (std::size_t i = 0; i < sim.particles().size(); ++i)
       if (sim.particles().kind[i] == Kind::fluid) vmax = std::max(vmax, sim.particles().v[i].norm());
@@ -145,4 +147,13 @@ TEST(Hydrostatic, StaysAtRestForOneSecond) {
   const Real H = 0.05, g = 9.81;
   EXPECT_NEAR(bottom / (setup.scheme.rho0 * g * H), 1.0, 0.03);
   EXPECT_LT(vmax, 0.01 * std::sqrt(g * H));
+  // The fluid's pressure on the tank carries its weight, rho g A per unit depth, and
+  // pushes the side walls equally apart (no net horizontal force, no torque about the
+  // tank's mid-line).
+  const Real weight = setup.scheme.rho0 * g * 0.1 * H;
+  std::printf("load on the tank: (%.3f, %.3f) N/m, torque %.5f N m/m; weight %.3f N/m\n", load.force.x(),
+              load.force.y(), load.torque, weight);
+  EXPECT_NEAR(-load.force.y() / weight, 1.0, 0.03);
+  EXPECT_LT(std::abs(load.force.x()), 0.01 * weight);
+  EXPECT_LT(std::abs(load.torque), 0.01 * weight * 0.05);
 }
