@@ -27,3 +27,7 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND}
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 set_tests_properties(cli.bad_input PROPERTIES LABELS cli)
+
+add_test(NAME cli.signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signal.sh $<TARGET_FILE:isph_cli>
+  ${CMAKE_CURRENT_BINARY_DIR}/signal_work)
+set_tests_properties(cli.signals PROPERTIES LABELS cli TIMEOUT 120)

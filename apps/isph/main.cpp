@@ -4,6 +4,7 @@
 // arguments), 3 output cannot be written, 4 the run diverged or the pressure solve
 // kept failing (the last state is written).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <omp.h>
@@ -16,6 +17,12 @@
 namespace {
 
 constexpr int exit_internal = 1, exit_input = 2, exit_output = 3, exit_diverged = 4;
+
+// The one piece of global state in the project: a signal handler can only set a flag.
+// The run polls it after every step, finishes that step, writes its state and stops.
+volatile std::sig_atomic_t received_signal = 0;
+
+extern "C" void on_signal(int sig) { received_signal = sig; }
 
 void print_stages(const isph::RunSummary& s) {
   const double total = s.wall_seconds;
@@ -119,11 +126,19 @@ int main(int argc, char** argv) {
     isph::RunOptions opt;
     opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / setup.name : std::filesystem::path(out_dir);
     opt.progress = !quiet;
+    opt.stop_requested = [] { return received_signal != 0; };
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     if (!quiet)
       std::fprintf(stderr, "isph: %s, %zu particles (%zu fluid), to t = %.4g s, output in %s\n", setup.name.c_str(),
                    setup.scene.particles.size(), setup.scene.particles.count(isph::Kind::fluid), setup.end_time,
                    opt.out_dir.c_str());
     const auto s = isph::run_case(setup, params, opt);
+    if (s.stopped) {
+      std::fprintf(stderr, "isph: stopped by signal %d at t = %.6g s after %lld steps; the frames up to now are in %s\n",
+                   static_cast<int>(received_signal), s.end_time, static_cast<long long>(s.steps), opt.out_dir.c_str());
+      return 128 + static_cast<int>(received_signal);
+    }
     std::printf("done: %lld steps in %.2f s (%.3g particle-steps/s), mean %.1f solver iterations, fluid volume %+.2f %%, "
                 "wall safeguard used %lld times\n",
                 static_cast<long long>(s.steps), s.wall_seconds, s.particle_steps_per_second, s.mean_iterations,

@@ -242,6 +242,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       write_picture(opt.out_dir / "pictures" / (picture_name + ".png"), sim, c, c.output.picture_width, title.str());
       output_s += seconds_since(t0);
     }
+    if (opt.stop_requested && opt.stop_requested()) {
+      if (!(at_frame || at_picture)) save_frame();
+      sum.stopped = true;
+      break;
+    }
     if (opt.progress && (seconds_since(last_progress) > 0.5 || sim.time() >= end - eps)) {
       last_progress = Clock::now();
       const double el = seconds_since(t_start);
@@ -254,6 +259,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   }
   if (opt.progress) std::fprintf(stderr, "\n");
   sum.steps = sim.steps();
+  sum.end_time = sim.time();
   sum.wall_seconds = seconds_since(t_start);
   sum.output_seconds = output_s;
   sum.stages = sim.stage_times();

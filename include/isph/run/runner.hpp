@@ -18,6 +18,9 @@ struct RunOptions {
   Real end_time = -1.0;           ///< < 0: the case's own end time
   /// Called after every step (tests use it to check invariants at every frame).
   std::function<void(const Simulation<2>&, const CaseSetup&)> on_step;
+  /// Asked after every step; when it returns true the run writes its state as a frame
+  /// and stops (the command-line tool wires it to SIGINT and SIGTERM).
+  std::function<bool()> stop_requested;
 };
 
 struct RunSummary {
@@ -33,6 +36,8 @@ struct RunSummary {
   int failed_solves = 0;
   std::int64_t wall_contacts = 0;  ///< particle-steps in which the wall safeguard acted
   Real initial_volume = 0.0, final_volume = 0.0;  ///< sum m / rho over the fluid
+  bool stopped = false;  ///< stopped on request before the end time
+  Real end_time = 0.0;   ///< simulated time reached
 };
 
 /// Runs the case. Throws DivergenceError (NaN, a fluid particle outside the
