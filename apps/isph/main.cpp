@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override a setting: key=value (repeatable)")->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
   run->add_flag("--quiet", quiet, "no progress line");
+  std::string restart_dir;
+  run->add_option("--restart", restart_dir, "continue the run in DIR from its last checkpoint (DIR/case.toml)");
 
   auto* cases = app.add_subcommand("cases", "list the built-in cases");
   std::string show_name;
@@ -121,9 +123,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     // run
+    if (!restart_dir.empty()) {
+      case_name = (std::filesystem::path(restart_dir) / "case.toml").string();
+      out_dir = restart_dir;
+    }
     const auto params = isph::load_case(case_name, sets);
     const auto setup = isph::build_case(params);
     isph::RunOptions opt;
+    opt.restart = !restart_dir.empty();
     opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / setup.name : std::filesystem::path(out_dir);
     opt.progress = !quiet;
     opt.stop_requested = [] { return received_signal != 0; };

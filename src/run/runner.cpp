@@ -9,6 +9,7 @@
 
 #include "isph/core/error.hpp"
 #include "isph/io/atomic_file.hpp"
+#include "isph/io/checkpoint.hpp"
 #include "isph/io/picture.hpp"
 #include "isph/io/vtk.hpp"
 
@@ -131,7 +132,29 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   std::optional<io::PvdSeries> series;
   int frame = 0;
   double output_s = 0.0;
-  if (files) {
+  const auto checkpoint_path = opt.out_dir / "checkpoint.bin";
+  if (opt.restart) {
+    if (!files) throw InputError("a restart needs the output directory of the run");
+    const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size());
+    auto& p = sim.particles();
+    p.x = ck.x;
+    p.v = ck.v;
+    p.p = ck.p;
+    sim.set_clock(ck.time, ck.step);
+    frame = static_cast<int>(ck.frame);
+  }
+  if (files && opt.restart) {
+    series.emplace(opt.out_dir / "frames.pvd");
+    series->load_existing(sim.time());
+    // Keep the diagnostics up to the checkpoint; rows of the interrupted part go.
+    std::ifstream old(opt.out_dir / "diagnostics.csv");
+    std::string line, kept;
+    for (bool header = true; std::getline(old, line); header = false)
+      if (header || std::stoll(line.substr(0, line.find(','))) <= sim.steps()) kept += line + '\n';
+    io::write_file_atomic(opt.out_dir / "diagnostics.csv", kept);
+    diag.open(opt.out_dir / "diagnostics.csv", std::ios::app);
+    if (!diag) throw OutputError("cannot write '" + (opt.out_dir / "diagnostics.csv").string() + "'");
+  } else if (files) {
     io::ensure_writable_directory(opt.out_dir);
     io::ensure_writable_directory(opt.out_dir / "frames");
     if (c.output.pictures) io::ensure_writable_directory(opt.out_dir / "pictures");
@@ -152,14 +175,24 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     write_frame(opt.out_dir / name, sim.particles());
     series->add(sim.time(), name);
     diag.flush();
+    // The state at this frame, to go on from: written after the frame it belongs to.
+    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
+                                           sim.particles().p});
     output_s += seconds_since(t0);
   };
-  save_frame();
+  if (!opt.restart) save_frame();
+  const std::int64_t first_step = sim.steps();  // a restarted run counts its own steps
+  const Real first_time = sim.time();
 
-  // Output events: frame times and picture times; steps are shortened to land on them.
-  std::size_t next_picture = 0;
-  Real next_frame = c.output.frame_interval;
+  // Output events: frame times k * interval (from an integer, so that a restarted run
+  // aims at the very same times) and picture times; steps are shortened to land on them.
   const Real eps = 1e-9 * std::max<Real>(end, 1.0);
+  std::int64_t frame_k = 1;
+  while (static_cast<Real>(frame_k) * c.output.frame_interval <= sim.time() + eps) ++frame_k;
+  Real next_frame = static_cast<Real>(frame_k) * c.output.frame_interval;
+  std::size_t next_picture = 0;
+  while (next_picture < c.output.picture_times.size() && c.output.picture_times[next_picture] <= sim.time() + eps)
+    ++next_picture;
   int failed_in_row = 0;
   long long iter_total = 0;
   auto last_progress = Clock::now() - std::chrono::seconds(10);
@@ -178,7 +211,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       save_frame();
       throw;
     }
-    if (sim.steps() == 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
+    if (sim.steps() == first_step + 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
     iter_total += r.iterations;
     sum.wall_contacts += r.wall_contacts;
     sum.max_iterations = std::max(sum.max_iterations, r.iterations);
@@ -224,7 +257,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     }
     const bool at_frame = sim.time() >= next_frame - eps;
     if (at_frame) {
-      while (next_frame <= sim.time() + eps) next_frame += c.output.frame_interval;
+      while (static_cast<Real>(frame_k) * c.output.frame_interval <= sim.time() + eps) ++frame_k;
+      next_frame = static_cast<Real>(frame_k) * c.output.frame_interval;
     }
     bool at_picture = false;
     std::string picture_name;
@@ -250,15 +284,16 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     if (opt.progress && (seconds_since(last_progress) > 0.5 || sim.time() >= end - eps)) {
       last_progress = Clock::now();
       const double el = seconds_since(t_start);
-      const double rate = static_cast<double>(sim.steps()) * static_cast<double>(sum.particles) / std::max(el, 1e-9);
-      const double left = el / std::max<double>(sim.time(), 1e-12) * (end - sim.time());
+      const double rate =
+          static_cast<double>(sim.steps() - first_step) * static_cast<double>(sum.particles) / std::max(el, 1e-9);
+      const double left = el / std::max<double>(sim.time() - first_time, 1e-12) * (end - sim.time());
       std::fprintf(stderr, "\r  t = %.4f s  alpha = %6.1f deg  step %lld  iter %3d  %.3g particle-steps/s  left %s   ",
                    sim.time(), turn_angle(c.turn, sim.time()) * 180.0 / pi, static_cast<long long>(sim.steps()),
                    r.iterations, rate, format_duration(left).c_str());
     }
   }
   if (opt.progress) std::fprintf(stderr, "\n");
-  sum.steps = sim.steps();
+  sum.steps = sim.steps() - first_step;
   sum.end_time = sim.time();
   sum.wall_seconds = seconds_since(t_start);
   sum.output_seconds = output_s;

@@ -1,8 +1,13 @@
 // Whole-case tests: short runs of the built-in cases against exact answers.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <omp.h>
 
@@ -96,6 +101,50 @@ TEST(Determinism, SameResultOnOneAndTwoThreads) {
   for (std::size_t i = 0; i < one.size(); ++i)
     differ += !(one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.p[i] == two.p[i]);
   EXPECT_EQ(differ, 0u) << "particles whose state differs between 1 and 2 threads";
+}
+
+namespace {
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+// A run stopped at a checkpoint (at t = 0.5 s, a frame time) and continued with
+// restart gives the same frames, bit for bit, as a run that never stopped.
+TEST(Restart, StoppedAtACheckpointAndContinuedGivesTheSameFrames) {
+  namespace fs = std::filesystem;
+  const auto params = load_case("revolving-tank", {"discretisation.spacing=0.0025", "output.pictures=false"});
+  const auto setup = build_case(params);
+  const Real end = 0.8;
+  const fs::path base = fs::temp_directory_path() / ("isph_restart_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RunOptions a;
+  a.progress = false;
+  a.out_dir = base / "a";
+  a.end_time = end;
+  run_case(setup, params, a);
+
+  RunOptions b = a;
+  b.out_dir = base / "b";
+  b.end_time = 0.5;
+  run_case(setup, params, b);
+  b.end_time = end;
+  b.restart = true;
+  run_case(setup, params, b);
+
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(a.out_dir / "frames")) {
+    const auto other = b.out_dir / "frames" / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(file_bytes(e.path()), file_bytes(other)) << e.path().filename() << " differs";
+    ++frames;
+  }
+  EXPECT_GE(frames, 9u);
+  EXPECT_EQ(file_bytes(a.out_dir / "frames.pvd"), file_bytes(b.out_dir / "frames.pvd"));
+  fs::remove_all(base);
 }
 
 namespace {

@@ -21,6 +21,8 @@ struct RunOptions {
   /// Asked after every step; when it returns true the run writes its state as a frame
   /// and stops (the command-line tool wires it to SIGINT and SIGTERM).
   std::function<bool()> stop_requested;
+  /// Continue the run in out_dir from its checkpoint.bin (written at every frame).
+  bool restart = false;
 };
 
 struct RunSummary {

@@ -1,0 +1,30 @@
+#pragma once
+// Checkpoints: the whole state a run needs to go on bit for bit (particle positions,
+// velocities and pressures, the time, the step and the frame counter), in a small
+// versioned binary format, written atomically. Boundary particles are stored too,
+// although their motion laws would give them back: the file is then a complete picture.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "isph/core/types.hpp"
+
+namespace isph::io {
+
+struct Checkpoint {
+  static constexpr std::uint32_t format_version = 1;
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::int64_t frame = 0;  ///< number of the next frame file
+  std::vector<Vec2> x, v;
+  std::vector<double> p;
+};
+
+/// Writes atomically (temporary file, then rename). Throws isph::OutputError.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+
+/// Reads and checks a checkpoint; `expected_particles` must match. Throws
+/// isph::InputError naming the file and what is wrong with it.
+Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expected_particles);
+
+}  // namespace isph::io
