@@ -31,3 +31,7 @@ set_tests_properties(cli.bad_input PROPERTIES LABELS cli)
 add_test(NAME cli.signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signal.sh $<TARGET_FILE:isph_cli>
   ${CMAKE_CURRENT_BINARY_DIR}/signal_work)
 set_tests_properties(cli.signals PROPERTIES LABELS cli TIMEOUT 120)
+
+add_test(NAME cli.kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TARGET_FILE:isph_cli>
+  ${CMAKE_CURRENT_BINARY_DIR}/kill_work)
+set_tests_properties(cli.kill PROPERTIES LABELS cli TIMEOUT 120)

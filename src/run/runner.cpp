@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "isph/core/error.hpp"
+#include "isph/io/append_file.hpp"
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/checkpoint.hpp"
 #include "isph/io/picture.hpp"
@@ -128,7 +129,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   sum.particles = sim.particles().size();
   sum.fluid = sim.particles().count(Kind::fluid);
 
-  std::ofstream diag;
+  io::LineAppender diag;
   std::optional<io::PvdSeries> series;
   int frame = 0;
   double output_s = 0.0;
@@ -152,8 +153,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     for (bool header = true; std::getline(old, line); header = false)
       if (header || std::stoll(line.substr(0, line.find(','))) <= sim.steps()) kept += line + '\n';
     io::write_file_atomic(opt.out_dir / "diagnostics.csv", kept);
-    diag.open(opt.out_dir / "diagnostics.csv", std::ios::app);
-    if (!diag) throw OutputError("cannot write '" + (opt.out_dir / "diagnostics.csv").string() + "'");
+    diag = io::LineAppender(opt.out_dir / "diagnostics.csv", false);
   } else if (files) {
     io::ensure_writable_directory(opt.out_dir);
     io::ensure_writable_directory(opt.out_dir / "frames");
@@ -162,10 +162,9 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
                           "# The resolved case: every setting of this run. Rerun with: isph run " +
                               (opt.out_dir / "case.toml").string() + "\n" + io::to_toml(params, case_schema()));
     series.emplace(opt.out_dir / "frames.pvd");
-    diag.open(opt.out_dir / "diagnostics.csv");
-    if (!diag) throw OutputError("cannot write '" + (opt.out_dir / "diagnostics.csv").string() + "'");
-    diag << "step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
-            "fluid_volume,free_surface_particles,wall_contacts,wall_time\n";
+    diag = io::LineAppender(opt.out_dir / "diagnostics.csv", true);
+    diag.line("step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
+              "fluid_volume,free_surface_particles,wall_contacts,wall_time");
   }
   auto save_frame = [&]() {
     if (!files) return;
@@ -174,7 +173,6 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     std::snprintf(name, sizeof name, "frames/%05d.vtp", frame++);
     write_frame(opt.out_dir / name, sim.particles());
     series->add(sim.time(), name);
-    diag.flush();
     // The state at this frame, to go on from: written after the frame it belongs to.
     io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
                                            sim.particles().p});
@@ -250,10 +248,12 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     if (opt.on_step) opt.on_step(sim, c);
     if (files) {
       const auto d = measure(sim.particles());
-      diag << sim.steps() << ',' << sim.time() << ',' << turn_angle(c.turn, sim.time()) << ',' << r.dt << ','
+      std::ostringstream row;
+      row.precision(10);
+      row << sim.steps() << ',' << sim.time() << ',' << turn_angle(c.turn, sim.time()) << ',' << r.dt << ','
            << r.iterations << ',' << r.residual << ',' << (r.converged ? 1 : 0) << ',' << d.ke << ',' << d.vmax << ','
-           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << r.wall_contacts << ',' << seconds_since(t_start)
-           << '\n';
+           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << r.wall_contacts << ',' << seconds_since(t_start);
+      diag.line(row.str());
     }
     const bool at_frame = sim.time() >= next_frame - eps;
     if (at_frame) {
