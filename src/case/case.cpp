@@ -151,8 +151,14 @@ io::Schema make_schema() {
   s.add(real("time.force_factor", "0.25", "Eq. 14 force factor: dt <= f sqrt(h / |F|)", 0.0, 1.0, true));
   s.add(real("time.viscous_factor", "0.125", "viscous limit (Morris 1997): dt <= v h^2 / nu", 0.0, 0.5, true));
   s.add(real("time.max_step", "0.01", "largest time step [s]", 0.0, {}, true));
+  s.add(real("time.fixed_step", "0.0",
+             "a fixed time step [s]; 0 = the stable step of Eq. 14 and the viscous limit, every step", 0.0));
 
   s.add(real("output.frame_interval", "0.1", "simulated time between VTK frames [s]", 0.0, {}, true));
+  s.add(real("output.checkpoint_interval", "0.0",
+             "simulated time between checkpoints [s]; 0 = with every frame", 0.0));
+  s.add(real("output.checkpoint_wall_interval", "0.0",
+             "wall-clock time between checkpoints [s]; 0 = none on wall time", 0.0));
   s.add(flag("output.pictures", true, "draw a PNG at each eighth of a turn (and at the end)"));
   s.add(integer("output.picture_width", 1000, "width of the pictures [px]", 200, 8000));
   return s;
@@ -217,7 +223,11 @@ CaseSetup build_case(const io::Parameters& p) {
   s.force_factor = p.real("time.force_factor");
   s.viscous_factor = p.real("time.viscous_factor");
   s.max_dt = p.real("time.max_step");
+  c.fixed_step = p.real("time.fixed_step");
+  c.fixed_step_origin = where("time.fixed_step");
   c.output.frame_interval = p.real("output.frame_interval");
+  c.output.checkpoint_interval = p.real("output.checkpoint_interval");
+  c.output.checkpoint_wall_interval = p.real("output.checkpoint_wall_interval");
   c.output.pictures = p.boolean("output.pictures");
   c.output.picture_width = static_cast<int>(p.integer("output.picture_width"));
 

@@ -166,16 +166,34 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     diag.line("step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
               "fluid_volume,free_surface_particles,wall_contacts,wall_time");
   }
-  auto save_frame = [&]() {
+  std::int64_t checkpoint_k = 1;
+  auto last_checkpoint = Clock::now();
+  Real last_frame_time = -1.0;
+  auto write_checkpoint = [&]() {
+    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
+                                           sim.particles().p});
+    last_checkpoint = Clock::now();
+  };
+  // Frames at their times; a checkpoint with a frame when one is due (by simulated or
+  // wall time), or always (force: the end, a stop, a failure).
+  auto save_frame = [&](bool force_checkpoint = false) {
     if (!files) return;
     const auto t0 = Clock::now();
     char name[32];
     std::snprintf(name, sizeof name, "frames/%05d.vtp", frame++);
     write_frame(opt.out_dir / name, sim.particles());
     series->add(sim.time(), name);
+    last_frame_time = sim.time();
     // The state at this frame, to go on from: written after the frame it belongs to.
-    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
-                                           sim.particles().p});
+    const Real ci = c.output.checkpoint_interval;
+    const bool by_time = ci <= 0.0 || sim.time() >= static_cast<Real>(checkpoint_k) * ci * (1.0 - 1e-12);
+    const bool by_wall = c.output.checkpoint_wall_interval > 0.0 &&
+                         seconds_since(last_checkpoint) >= c.output.checkpoint_wall_interval;
+    if (force_checkpoint || by_time || by_wall) {
+      write_checkpoint();
+      if (ci > 0.0)
+        while (static_cast<Real>(checkpoint_k) * ci <= sim.time() * (1.0 + 1e-12)) ++checkpoint_k;
+    }
     output_s += seconds_since(t0);
   };
   if (!opt.restart) save_frame();
@@ -195,19 +213,56 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   long long iter_total = 0;
   auto last_progress = Clock::now() - std::chrono::seconds(10);
 
+  // A fixed step above the stability limits is refused before any work.
+  auto check_fixed_step = [&](bool at_start) {
+    if (!(c.fixed_step > 0.0)) return;
+    const auto l = sim.time_step_limits();
+    const Real limit = std::min({c.scheme.max_dt, l[0], l[1], l[2]});
+    if (c.fixed_step <= limit * (1.0 + 1e-12)) return;
+    std::ostringstream msg;
+    msg << c.fixed_step_origin << " = " << c.fixed_step << " s is above the stability limit " << limit
+        << " s (velocity term 0.25 h/v_max: " << l[0] << " s, force term 0.25 sqrt(h/|F|): " << l[1]
+        << " s, viscous term 0.125 h^2/nu: " << l[2] << " s, time.max_step: " << c.scheme.max_dt << " s)";
+    if (at_start) throw InputError(msg.str());
+    msg << " at t = " << sim.time() << " s";
+    save_frame(true);  // the state now is the last good one
+    throw DivergenceError(msg.str());
+  };
+  check_fixed_step(true);
+  std::vector<Vec2> good_x, good_v;
+  std::vector<Real> good_p;
   while (sim.time() < end - eps) {
     Real target = std::min(end, next_frame);
     if (next_picture < c.output.picture_times.size()) target = std::min(target, c.output.picture_times[next_picture]);
-    const Real dt_stable = sim.stable_time_step();
+    check_fixed_step(false);
+    const Real dt_stable = c.fixed_step > 0.0 ? c.fixed_step : sim.stable_time_step();
     const Real remaining = target - sim.time();
     const Real nsteps = std::ceil(remaining / dt_stable - 1e-9);
-    const Real dt = remaining / std::max<Real>(1.0, nsteps);
+    const Real dt = c.fixed_step > 0.0 ? std::min(c.fixed_step, remaining) : remaining / std::max<Real>(1.0, nsteps);
+    // The state before the step, to write as the last good state if the step fails.
+    good_x = sim.particles().x;
+    good_v = sim.particles().v;
+    good_p = sim.particles().p;
+    const Real good_t = sim.time();
+    const std::int64_t good_step = sim.steps();
+    auto write_last_good_state = [&]() {
+      sim.particles().x = good_x;
+      sim.particles().v = good_v;
+      sim.particles().p = good_p;
+      sim.set_clock(good_t, good_step);
+      if (last_frame_time == good_t) {
+        if (files) write_checkpoint();
+      } else {
+        save_frame(true);
+      }
+    };
     StepReport r;
     try {
       r = sim.advance(dt);
-    } catch (const DivergenceError&) {
-      save_frame();
-      throw;
+    } catch (const DivergenceError& e) {
+      write_last_good_state();
+      throw DivergenceError(std::string(e.what()) + "; the last good state (step " + std::to_string(good_step) +
+                            ") is written as the last frame and checkpoint");
     }
     if (sim.steps() == first_step + 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
     iter_total += r.iterations;
@@ -216,12 +271,12 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     if (!r.converged) {
       ++sum.failed_solves;
       if (++failed_in_row >= c.max_failed_solves) {
-        save_frame();
+        write_last_good_state();
         std::ostringstream msg;
         msg << "the pressure solve missed its tolerance " << failed_in_row << " steps in a row (step " << sim.steps()
             << ", t = " << sim.time() << " s, residual " << r.residual << " after " << r.iterations
-            << " iterations); the last state is in the frames. Try a smaller time step or a larger "
-               "pressure.max_iterations";
+            << " iterations); the state before that step is written as the last frame and checkpoint. "
+               "Try a larger pressure.max_iterations or a smaller time step";
         throw DivergenceError(msg.str());
       }
     } else {
@@ -237,10 +292,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
         if (far_out && c.scene.container.contains(p.x[i] + d, sim.time())) far_out = false;
       if (far_out) {
-        save_frame();
         std::ostringstream msg;
         msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()
-            << " s, at x = (" << p.x[i].x() << ", " << p.x[i].y() << ")";
+            << " s, at x = (" << p.x[i].x() << ", " << p.x[i].y() << "); the state before that step is written as "
+            << "the last frame and checkpoint";
+        write_last_good_state();
         throw DivergenceError(msg.str());
       }
     }
@@ -277,7 +333,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       output_s += seconds_since(t0);
     }
     if (opt.stop_requested && opt.stop_requested()) {
-      if (!(at_frame || at_picture)) save_frame();
+      if (last_frame_time == sim.time()) {
+        if (files) write_checkpoint();
+      } else {
+        save_frame(true);
+      }
       sum.stopped = true;
       break;
     }
@@ -293,6 +353,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     }
   }
   if (opt.progress) std::fprintf(stderr, "\n");
+  // The final state is always a frame, with a checkpoint.
+  if (!sum.stopped) {
+    if (last_frame_time != sim.time()) save_frame(true);
+    else if (files) write_checkpoint();
+  }
   sum.steps = sim.steps() - first_step;
   sum.end_time = sim.time();
   sum.wall_seconds = seconds_since(t_start);

@@ -18,6 +18,8 @@ const io::Schema& case_schema();
 /// When to write frames and pictures.
 struct OutputPlan {
   Real frame_interval = 0.1;        ///< [s]
+  Real checkpoint_interval = 0.0;   ///< simulated time between checkpoints [s]; 0 = every frame
+  Real checkpoint_wall_interval = 0.0;  ///< wall time between checkpoints [s]; 0 = off
   std::vector<Real> picture_times;  ///< times of the turn-angle frames (alpha = k pi/4)
   std::vector<std::string> picture_names;
   bool pictures = true;
@@ -32,6 +34,8 @@ struct CaseSetup {
   SchemeSettings scheme;
   Real end_time = 1.0;
   int max_failed_solves = 5;
+  Real fixed_step = 0.0;          ///< > 0: every step takes this (checked against the stability limits)
+  std::string fixed_step_origin;  ///< where it was set, for messages
   OutputPlan output;
   /// The tank's turning law (revolving tank); fixed otherwise. Gives the turn angle alpha.
   MotionLaw turn;
