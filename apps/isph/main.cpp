@@ -146,6 +146,10 @@ int main(int argc, char** argv) {
                    static_cast<int>(received_signal), s.end_time, static_cast<long long>(s.steps), opt.out_dir.c_str());
       return 128 + static_cast<int>(received_signal);
     }
+    if (s.steps == 0) {
+      std::printf("done: the run had already reached its end time, t = %.6g s\n", s.end_time);
+      return 0;
+    }
     std::printf("done: %lld steps in %.2f s (%.3g particle-steps/s), mean %.1f solver iterations, fluid volume %+.2f %%, "
                 "wall safeguard used %lld times\n",
                 static_cast<long long>(s.steps), s.wall_seconds, s.particle_steps_per_second, s.mean_iterations,

@@ -35,6 +35,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   put(out, c.time);
   put(out, c.step);
   put(out, c.frame);
+  put(out, static_cast<std::uint64_t>(c.resolved_case.size()));
+  out += c.resolved_case;
   put(out, static_cast<std::uint64_t>(c.x.size()));
   for (std::size_t i = 0; i < c.x.size(); ++i) {
     put(out, c.x[i].x());
@@ -61,8 +63,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   if (version != Checkpoint::format_version)
     throw bad("format version " + std::to_string(version) + ", this isph reads version " +
               std::to_string(Checkpoint::format_version));
-  if (!get(in, pos, c.time) || !get(in, pos, c.step) || !get(in, pos, c.frame) || !get(in, pos, n))
+  std::uint64_t case_size = 0;
+  if (!get(in, pos, c.time) || !get(in, pos, c.step) || !get(in, pos, c.frame) || !get(in, pos, case_size) ||
+      case_size > in.size() - pos)
     throw bad("truncated header");
+  c.resolved_case = in.substr(pos, case_size);
+  pos += case_size;
+  if (!get(in, pos, n)) throw bad("truncated header");
   if (n != expected_particles)
     throw bad("holds " + std::to_string(n) + " particles, the case has " + std::to_string(expected_particles));
   if (in.size() - pos != n * 5 * sizeof(double)) throw bad("truncated or oversized particle data");

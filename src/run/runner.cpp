@@ -134,9 +134,14 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   int frame = 0;
   double output_s = 0.0;
   const auto checkpoint_path = opt.out_dir / "checkpoint.bin";
+  const std::string resolved_case = files ? io::to_toml(params, case_schema()) : std::string();
   if (opt.restart) {
     if (!files) throw InputError("a restart needs the output directory of the run");
     const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size());
+    if (ck.resolved_case != io::to_toml(params, case_schema()))
+      throw InputError("checkpoint '" + checkpoint_path.string() +
+                       "' was written by a run of another case: the case to continue must be the resolved case "
+                       "of that run, unchanged (" + (opt.out_dir / "case.toml").string() + ", with no --set)");
     auto& p = sim.particles();
     p.x = ck.x;
     p.v = ck.v;
@@ -171,7 +176,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   Real last_frame_time = -1.0;
   auto write_checkpoint = [&]() {
     io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
-                                           sim.particles().p});
+                                           sim.particles().p, resolved_case});
     last_checkpoint = Clock::now();
   };
   // Frames at their times; a checkpoint with a frame when one is due (by simulated or

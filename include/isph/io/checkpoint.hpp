@@ -5,6 +5,7 @@
 // although their motion laws would give them back: the file is then a complete picture.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "isph/core/types.hpp"
@@ -12,12 +13,13 @@
 namespace isph::io {
 
 struct Checkpoint {
-  static constexpr std::uint32_t format_version = 1;
+  static constexpr std::uint32_t format_version = 2;
   double time = 0.0;
   std::int64_t step = 0;
   std::int64_t frame = 0;  ///< number of the next frame file
   std::vector<Vec2> x, v;
   std::vector<double> p;
+  std::string resolved_case;  ///< the complete case (to_toml) the run was made with
 };
 
 /// Writes atomically (temporary file, then rename). Throws isph::OutputError.
