@@ -74,7 +74,6 @@ class Simulation {
   [[nodiscard]] const NeighborList& neighbor_list() const { return nl_; }
   [[nodiscard]] const StageTimes& stage_times() const { return times_; }
   [[nodiscard]] const StepReport& last_report() const { return report_; }
-  [[nodiscard]] Real kernel_h() const { return s_.h(); }
   /// The last pressure system: matrix, right-hand side, and the particle of each row.
   [[nodiscard]] const linalg::SparseMatrix& pressure_matrix() const { return A_; }
   [[nodiscard]] const linalg::Vector& pressure_rhs() const { return b_; }
