@@ -134,11 +134,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   int frame = 0;
   double output_s = 0.0;
   const auto checkpoint_path = opt.out_dir / "checkpoint.bin";
-  const std::string resolved_case = files ? io::to_toml(params, case_schema()) : std::string();
+  const std::string resolved_case = io::to_toml(params, case_schema());
   if (opt.restart) {
     if (!files) throw InputError("a restart needs the output directory of the run");
     const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size());
-    if (ck.resolved_case != io::to_toml(params, case_schema()))
+    if (ck.resolved_case != resolved_case)
       throw InputError("checkpoint '" + checkpoint_path.string() +
                        "' was written by a run of another case: the case to continue must be the resolved case "
                        "of that run, unchanged (" + (opt.out_dir / "case.toml").string() + ", with no --set)");
@@ -165,7 +165,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     if (c.output.pictures) io::ensure_writable_directory(opt.out_dir / "pictures");
     io::write_file_atomic(opt.out_dir / "case.toml",
                           "# The resolved case: every setting of this run. Rerun with: isph run " +
-                              (opt.out_dir / "case.toml").string() + "\n" + io::to_toml(params, case_schema()));
+                              (opt.out_dir / "case.toml").string() + "\n" + resolved_case);
     series.emplace(opt.out_dir / "frames.pvd");
     diag = io::LineAppender(opt.out_dir / "diagnostics.csv", true);
     diag.line("step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
@@ -201,6 +201,16 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     }
     output_s += seconds_since(t0);
   };
+  // The state now as a frame with a checkpoint, without a second frame at a time that
+  // already has one (the end, a stop, a failure).
+  auto save_state = [&]() {
+    if (!files) return;
+    if (last_frame_time == sim.time()) {
+      write_checkpoint();
+    } else {
+      save_frame(true);
+    }
+  };
   if (!opt.restart) save_frame();
   const std::int64_t first_step = sim.steps();  // a restarted run counts its own steps
   const Real first_time = sim.time();
@@ -230,12 +240,22 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
         << " s, viscous term 0.125 h^2/nu: " << l[2] << " s, time.max_step: " << c.scheme.max_dt << " s)";
     if (at_start) throw InputError(msg.str());
     msg << " at t = " << sim.time() << " s";
-    save_frame(true);  // the state now is the last good one
+    save_state();  // the state now is the last good one
     throw DivergenceError(msg.str());
   };
   check_fixed_step(true);
+  // The state before each step, written as the last good state if the step fails.
   std::vector<Vec2> good_x, good_v;
   std::vector<Real> good_p;
+  Real good_t = sim.time();
+  std::int64_t good_step = sim.steps();
+  auto write_last_good_state = [&]() {
+    sim.particles().x = good_x;
+    sim.particles().v = good_v;
+    sim.particles().p = good_p;
+    sim.set_clock(good_t, good_step);
+    save_state();
+  };
   while (sim.time() < end - eps) {
     Real target = std::min(end, next_frame);
     if (next_picture < c.output.picture_times.size()) target = std::min(target, c.output.picture_times[next_picture]);
@@ -244,23 +264,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     const Real remaining = target - sim.time();
     const Real nsteps = std::ceil(remaining / dt_stable - 1e-9);
     const Real dt = c.fixed_step > 0.0 ? std::min(c.fixed_step, remaining) : remaining / std::max<Real>(1.0, nsteps);
-    // The state before the step, to write as the last good state if the step fails.
     good_x = sim.particles().x;
     good_v = sim.particles().v;
     good_p = sim.particles().p;
-    const Real good_t = sim.time();
-    const std::int64_t good_step = sim.steps();
-    auto write_last_good_state = [&]() {
-      sim.particles().x = good_x;
-      sim.particles().v = good_v;
-      sim.particles().p = good_p;
-      sim.set_clock(good_t, good_step);
-      if (last_frame_time == good_t) {
-        if (files) write_checkpoint();
-      } else {
-        save_frame(true);
-      }
-    };
+    good_t = sim.time();
+    good_step = sim.steps();
     StepReport r;
     try {
       r = sim.advance(dt);
@@ -338,11 +346,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       output_s += seconds_since(t0);
     }
     if (opt.stop_requested && opt.stop_requested()) {
-      if (last_frame_time == sim.time()) {
-        if (files) write_checkpoint();
-      } else {
-        save_frame(true);
-      }
+      save_state();
       sum.stopped = true;
       break;
     }
@@ -359,10 +363,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   }
   if (opt.progress) std::fprintf(stderr, "\n");
   // The final state is always a frame, with a checkpoint.
-  if (!sum.stopped) {
-    if (last_frame_time != sim.time()) save_frame(true);
-    else if (files) write_checkpoint();
-  }
+  if (!sum.stopped) save_state();
   sum.steps = sim.steps() - first_step;
   sum.end_time = sim.time();
   sum.wall_seconds = seconds_since(t_start);
