@@ -24,6 +24,9 @@ check() {
 "$isph" run revolving-tank --quiet --set discretisation.spacing=0.0025 --set output.frame_interval=0.01 \
   --set output.pictures=false --out "$out" 2> /dev/null &
 pid=$!
+# The first frame (t = 0) is written before the first step; a loaded machine may take a
+# while to get there, and a kill before it leaves nothing to check or restart from.
+for _ in $(seq 600); do [ -f "$out/frames.pvd" ] && break; sleep 0.1; done
 for k in 1 2 3 4 5; do
   sleep "0.$((RANDOM % 6 + 3))"
   kill -9 "$pid" 2> /dev/null

@@ -126,8 +126,9 @@ io::Schema make_schema() {
   s.add(integer("pressure.max_failed_solves", 5, "solves in a row that may miss the tolerance before the run stops",
                 1, 1000000));
   s.add(real("pressure.free_surface_threshold", "0.95",
-             "a fluid particle whose summation density is below this fraction of rho0 is on the free surface", 0.0,
-             1.0, true, true));
+             "a fluid particle whose summation density is below this fraction of rho0 is on the free surface; 0 = "
+             "no free surface (a closed domain, see pressure.closed_domain)",
+             0.0, 1.0, false, true));
   s.add(flag("pressure.background_pressure", false,
              "Hu & Adams (2009), section 2.5: |most negative pressure| as a background pressure in Eq. 10; off by "
              "default: with it the paper's case diverges (docs/numerics.md)"));
@@ -147,9 +148,17 @@ io::Schema make_schema() {
   s.add(word("pressure.operator_density", "reference", {"reference", "summation"},
              "density in the operators Eq. 10-13: rho0, or the summation density of Eq. 8"));
 
+  s.add(word("pressure.closed_domain", "mean", {"mean", "pin"},
+             "a domain with no free surface fixes the pressure only up to a constant: \"mean\" projects the "
+             "source onto the matrix's range and gives the fluid's pressure zero mean, \"pin\" holds the first "
+             "fluid particle at p = 0"));
+
   s.add(real("time.cfl", "0.25", "Eq. 14 velocity factor: dt <= cfl h / v_max", 0.0, 1.0, true));
   s.add(real("time.force_factor", "0.25", "Eq. 14 force factor: dt <= f sqrt(h / |F|)", 0.0, 1.0, true));
   s.add(real("time.viscous_factor", "0.125", "viscous limit (Morris 1997): dt <= v h^2 / nu", 0.0, 0.5, true));
+  s.add(word("time.position_update", "trapezoidal", {"trapezoidal", "euler"},
+             "position update: the paper's Eq. 7, r += dt (v_new + v_old) / 2, or r += dt v_new (Cummins & Rudman "
+             "1999), stable for low-viscosity fluids where Eq. 7 is not (docs/numerics.md)"));
   s.add(real("time.max_step", "0.01", "largest time step [s]", 0.0, {}, true));
   s.add(real("time.fixed_step", "0.0",
              "a fixed time step [s]; 0 = the stable step of Eq. 14 and the viscous limit, every step", 0.0));
@@ -219,6 +228,9 @@ CaseSetup build_case(const io::Parameters& p) {
   s.shifting_coefficient = p.real("shifting.coefficient");
   s.operator_density =
       p.string("pressure.operator_density") == "summation" ? OperatorDensity::summation : OperatorDensity::reference;
+  s.closed_domain = p.string("pressure.closed_domain") == "pin" ? ClosedDomain::pin : ClosedDomain::mean;
+  s.position_update =
+      p.string("time.position_update") == "euler" ? PositionUpdate::euler : PositionUpdate::trapezoidal;
   s.cfl = p.real("time.cfl");
   s.force_factor = p.real("time.force_factor");
   s.viscous_factor = p.real("time.viscous_factor");

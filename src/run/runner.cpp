@@ -256,11 +256,27 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     sim.set_clock(good_t, good_step);
     save_state();
   };
+  Real first_dt = 0.0;
+  constexpr Real collapse_factor = 1e-3;
   while (sim.time() < end - eps) {
     Real target = std::min(end, next_frame);
     if (next_picture < c.output.picture_times.size()) target = std::min(target, c.output.picture_times[next_picture]);
     check_fixed_step(false);
     const Real dt_stable = c.fixed_step > 0.0 ? c.fixed_step : sim.stable_time_step();
+    // A velocity that blows up shows first as a stable step that collapses: stop while
+    // the state is still finite, rather than crawl on with ever smaller steps.
+    if (first_dt <= 0.0) first_dt = dt_stable;
+    if (c.fixed_step <= 0.0 && dt_stable < collapse_factor * first_dt) {
+      const auto l = sim.time_step_limits();
+      std::ostringstream msg;
+      msg << "the run is blowing up: at step " << sim.steps() << ", t = " << sim.time()
+          << " s, the stable time step has fallen to " << dt_stable << " s from " << first_dt
+          << " s at the start (velocity term " << l[0] << " s, force term " << l[1]
+          << " s); the state is written as the last frame and checkpoint. Try a smaller time step "
+             "(time.cfl, time.force_factor), time.position_update = \"euler\", or a finer spacing";
+      save_state();
+      throw DivergenceError(msg.str());
+    }
     const Real remaining = target - sim.time();
     const Real nsteps = std::ceil(remaining / dt_stable - 1e-9);
     const Real dt = c.fixed_step > 0.0 ? std::min(c.fixed_step, remaining) : remaining / std::max<Real>(1.0, nsteps);

@@ -239,6 +239,7 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
       capacity_[unknown_of_[i]] = cap;
     }
     csr_.reset(capacity_);
+    row_isolated_.assign(static_cast<std::size_t>(rows), 0);
     b_.resize(rows);
     x_.resize(rows);
 
@@ -288,7 +289,8 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
         }
         rhs += Vq * src;
       }
-      if (!(diag > 0.0)) {  // nothing couples this unknown to the rest: p = 0
+      row_isolated_[r] = !(diag > 0.0);
+      if (row_isolated_[r]) {  // nothing couples this unknown to the rest: p = 0
         diag = 1.0;
         len = 1;
         rhs = 0.0;
@@ -300,6 +302,7 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
       x_[r] = p_.p[i];  // warm start from the last step's pressure
     }
     csr_.build(A_, rows);
+    fix_closed_domain();
   }
   {
     StageTimer timer(times_.solve);
@@ -308,6 +311,22 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
     report_.residual = res.residual;
     report_.converged = res.converged;
     report_.unknowns = static_cast<std::size_t>(A_.rows());
+  }
+  if (closed_) {
+    // Mean removal: the fluid-volume mean of the pressure is zero (the constant the
+    // pure Neumann problem leaves free). Pinning already fixed it at one particle.
+    if (s_.closed_domain == ClosedDomain::mean) {
+      Real sv = 0.0, spv = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!is_fluid_[i] || !is_unknown_[i]) continue;
+        const Real V = p_.m[i] / rho_op_[i];
+        sv += V;
+        spv += V * x_[unknown_of_[i]];
+      }
+      const Real mean = sv > 0.0 ? spv / sv : 0.0;
+      for (Eigen::Index r = 0; r < x_.size(); ++r)
+        if (!row_isolated_[r]) x_[r] -= mean;
+    }
   }
   Real pmin = 0.0;
   std::size_t nfs = 0;
@@ -333,6 +352,50 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
   // Hu & Adams (2009), section 2.5: where negative pressure appears, the pressure
   // gradient uses a background pressure equal to the magnitude of the most negative one.
   report_.p_background = s_.background_pressure ? -pmin : 0.0;
+}
+
+template <int D>
+void Simulation<D>::fix_closed_domain() {
+  // With a free surface the Dirichlet rows fix the pressure. Without one, every row of
+  // the assembled matrix sums to zero (its diagonal is the sum of its couplings), so
+  // the constants are its null space and the system is singular.
+  closed_ = true;
+  for (std::size_t i = 0; i < p_.size() && closed_; ++i) closed_ = !(is_fluid_[i] && p_.free_surface[i]);
+  if (!closed_ || A_.rows() == 0) return;
+  const auto rows = A_.rows();
+  // The matrix is symmetric (volume-weighted rows, equal pair terms), so its range is
+  // orthogonal to the constants: the discrete source is projected onto it (a source
+  // with a net sum has no solution in a closed domain; pinning alone would put the
+  // whole mismatch at the pinned particle). Isolated rows (p = 0, nothing coupled) are
+  // outside the null space and keep their value.
+  Real sum = 0.0;
+  Eigen::Index count = 0;
+  for (Eigen::Index r = 0; r < rows; ++r)
+    if (!row_isolated_[r]) {
+      sum += b_[r];
+      ++count;
+    }
+  if (count == 0) return;
+  const Real mean = sum / static_cast<Real>(count);
+  for (Eigen::Index r = 0; r < rows; ++r)
+    if (!row_isolated_[r]) b_[r] -= mean;
+  if (s_.closed_domain != ClosedDomain::pin) return;
+  // Pin: the first fluid unknown becomes p = 0; its column is dropped from the other
+  // rows so that the matrix stays symmetric (CG needs it).
+  int pin = -1;
+  for (std::size_t i = 0; i < p_.size() && pin < 0; ++i)
+    if (is_fluid_[i] && is_unknown_[i] && !row_isolated_[unknown_of_[i]]) pin = unknown_of_[i];
+  if (pin < 0) return;
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    for (linalg::SparseMatrix::InnerIterator it(A_, r); it; ++it) {
+      if (r == pin)
+        it.valueRef() = it.col() == pin ? 1.0 : 0.0;
+      else if (it.col() == pin)
+        it.valueRef() = 0.0;
+    }
+  }
+  b_[pin] = 0.0;
+  x_[pin] = 0.0;
 }
 
 template <int D>
@@ -386,8 +449,13 @@ void Simulation<D>::advect(Real dt) {
   StageTimer timer(times_.advect);
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i)
-    if (is_fluid_[i]) p_.x[i] += (0.5 * dt) * (p_.v[i] + v_old_[i]);
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!is_fluid_[i]) continue;
+    if (s_.position_update == PositionUpdate::trapezoidal)
+      p_.x[i] += (0.5 * dt) * (p_.v[i] + v_old_[i]);  // Eq. 7
+    else
+      p_.x[i] += dt * p_.v[i];
+  }
 }
 
 template <int D>

@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "isph/case/case.hpp"
+#include "isph/core/error.hpp"
 #include "isph/run/runner.hpp"
 
 using namespace isph;
@@ -205,4 +206,16 @@ TEST(Hydrostatic, StaysAtRestForOneSecond) {
   EXPECT_NEAR(-load.force.y() / weight, 1.0, 0.03);
   EXPECT_LT(std::abs(load.force.x()), 0.01 * weight);
   EXPECT_LT(std::abs(load.torque), 0.01 * weight * 0.05);
+}
+
+// Water at rest with the paper's Eq. 7 and the force-limited step of Eq. 14 blows up
+// (docs/numerics.md). The run must stop while its state is finite and say so, not crawl
+// on with ever smaller steps.
+TEST(Divergence, ABlowUpStopsTheRunAndSaysWhy) {
+  try {
+    run("hydrostatic", {"fluid.viscosity=0.001", "fluid.density=1000"}, 1.0);
+    FAIL() << "the run should have stopped";
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("blowing up"), std::string::npos) << e.what();
+  }
 }

@@ -16,6 +16,18 @@ enum class SourceTerm { divergence_free, density_invariant };
 /// incompressible fluid, or the summation density of Eq. 8.
 enum class OperatorDensity { reference, summation };
 
+/// A domain without free surface fixes the pressure only up to a constant (a pure
+/// Neumann problem). `mean`: the source is projected onto the range of the matrix and
+/// the solution's fluid-volume mean is set to zero; `pin`: the first fluid unknown is
+/// held at p = 0.
+enum class ClosedDomain { mean, pin };
+
+/// The position update after the projection: the paper's Eq. 7, r += dt (v^{n+1} + v^n)/2,
+/// or Cummins & Rudman's (1999) r += dt v^{n+1}, which moves the particles with the
+/// velocity that the projection has just made divergence-free. With water at rest the
+/// first lets an interior mode grow (docs/numerics.md); the glycerol of the paper damps it.
+enum class PositionUpdate { trapezoidal, euler };
+
 /// The frame the equations are solved in. In the frame turning with `rotation`,
 /// gravity turns, and the centrifugal, Coriolis and Euler forces are body forces.
 struct FrameSettings {
@@ -35,6 +47,8 @@ struct SchemeSettings {
   KernelType kernel = KernelType::cubic_spline;
   SourceTerm source = SourceTerm::divergence_free;
   OperatorDensity operator_density = OperatorDensity::reference;
+  ClosedDomain closed_domain = ClosedDomain::mean;
+  PositionUpdate position_update = PositionUpdate::trapezoidal;
   Real free_surface_threshold = 0.95;  ///< fraction of rho0 below which a particle is on the free surface
   /// Particle shifting (Lind et al. 2012): off in the paper's scheme.
   bool shifting = false;

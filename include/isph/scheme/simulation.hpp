@@ -78,6 +78,8 @@ class Simulation {
   [[nodiscard]] const linalg::SparseMatrix& pressure_matrix() const { return A_; }
   [[nodiscard]] const linalg::Vector& pressure_rhs() const { return b_; }
   [[nodiscard]] const std::vector<int>& unknown_index() const { return unknown_of_; }
+  /// True if the last pressure solve had no free surface (see SchemeSettings::closed_domain).
+  [[nodiscard]] bool closed_domain() const { return closed_; }
 
   /// Body force per unit mass on a fluid particle at x with velocity v at time t:
   /// gravity, plus the fictitious forces in a turning frame.
@@ -105,6 +107,8 @@ class Simulation {
   void correct_with(const K& k, Real dt);
   template <class K>
   void shift_with(const K& k, Real dt);
+  /// Makes the pressure system of a domain without free surface solvable (settings.closed_domain).
+  void fix_closed_domain();
 
   Particles<D> p_;
   std::vector<Body> bodies_;
@@ -134,6 +138,8 @@ class Simulation {
     return g < 0 ? i : static_cast<std::size_t>(group_members_[group_offsets_[i] + g]);
   }
   std::vector<int> unknown_of_, capacity_;
+  std::vector<std::uint8_t> row_isolated_;  ///< rows with no coupling (p = 0)
+  bool closed_ = false;                     ///< no free surface in the last solve
   linalg::CsrBuilder csr_;
   linalg::SparseMatrix A_;
   linalg::Vector b_, x_;
