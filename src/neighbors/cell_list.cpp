@@ -10,20 +10,23 @@
 namespace isph {
 
 template <int D>
+std::int64_t CellList<D>::cell_index(const Vec<D>& p, int d) const {
+  const auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_[d]));
+  return std::clamp<std::int64_t>(k, 0, dims_[d] - 1);
+}
+
+template <int D>
 std::int64_t CellList<D>::cell_of(const Vec<D>& p) const {
   std::int64_t c = 0;
-  for (int d = D - 1; d >= 0; --d) {
-    auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / radius_));
-    k = std::clamp<std::int64_t>(k, 0, dims_[d] - 1);
-    c = c * dims_[d] + k;
-  }
+  for (int d = D - 1; d >= 0; --d) c = c * dims_[d] + cell_index(p, d);
   return c;
 }
 
 template <int D>
-void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius) {
+void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius, const Periodicity<D>& periodic) {
   if (!(radius > 0.0)) throw std::invalid_argument("CellList: radius must be positive");
   radius_ = radius;
+  periodic_ = periodic;
   const std::size_t n = x.size();
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::max());
   Vec<D> hi = Vec<D>::Constant(std::numeric_limits<Real>::lowest());
@@ -39,7 +42,19 @@ void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius) {
   origin_ = lo;
   std::int64_t total = 1;
   for (int d = 0; d < D; ++d) {
-    dims_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / radius)) + 1);
+    if (periodic.axis[d]) {
+      // Whole cells across the period, each at least `radius` wide, so that the
+      // wrapped 3-cell stencil covers the radius without seeing a cell twice.
+      const Real L = periodic.length(d);
+      dims_[d] = static_cast<std::int64_t>(std::floor(L / radius));
+      if (dims_[d] < 3)
+        throw std::invalid_argument("CellList: a periodic length must be at least three kernel supports");
+      origin_[d] = periodic.lo[d];
+      cell_size_[d] = L / static_cast<Real>(dims_[d]);
+    } else {
+      dims_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / radius)) + 1);
+      cell_size_[d] = radius;
+    }
     total *= dims_[d];
   }
   // A dense grid over the bounding box: cheap for the compact domains of free-surface
@@ -62,32 +77,35 @@ void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius) {
 template <int D>
 template <class F>
 void CellList<D>::for_each_candidate(const Vec<D>& p, F&& f) const {
+  // The stencil's cell index along axis d for offset o, or -1 outside a non-periodic grid.
+  auto at = [&](int d, std::int64_t k, std::int64_t o) -> std::int64_t {
+    std::int64_t c = k + o;
+    if (periodic_.axis[d]) return (c + dims_[d]) % dims_[d];
+    return c < 0 || c >= dims_[d] ? -1 : c;
+  };
   Eigen::Matrix<std::int64_t, D, 1> k;
-  for (int d = 0; d < D; ++d) {
-    k[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / radius_)), 0,
-                                    dims_[d] - 1);
-  }
+  for (int d = 0; d < D; ++d) k[d] = cell_index(p, d);
   if constexpr (D == 2) {
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      const std::int64_t cy = k[1] + dy;
-      if (cy < 0 || cy >= dims_[1]) continue;
+      const std::int64_t cy = at(1, k[1], dy);
+      if (cy < 0) continue;
       for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        const std::int64_t cx = k[0] + dx;
-        if (cx < 0 || cx >= dims_[0]) continue;
+        const std::int64_t cx = at(0, k[0], dx);
+        if (cx < 0) continue;
         const std::int64_t c = cy * dims_[0] + cx;
         for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) f(sorted_[s]);
       }
     }
   } else {
     for (std::int64_t dz = -1; dz <= 1; ++dz) {
-      const std::int64_t cz = k[2] + dz;
-      if (cz < 0 || cz >= dims_[2]) continue;
+      const std::int64_t cz = at(2, k[2], dz);
+      if (cz < 0) continue;
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const std::int64_t cy = k[1] + dy;
-        if (cy < 0 || cy >= dims_[1]) continue;
+        const std::int64_t cy = at(1, k[1], dy);
+        if (cy < 0) continue;
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t cx = k[0] + dx;
-          if (cx < 0 || cx >= dims_[0]) continue;
+          const std::int64_t cx = at(0, k[0], dx);
+          if (cx < 0) continue;
           const std::int64_t c = (cz * dims_[1] + cy) * dims_[0] + cx;
           for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) f(sorted_[s]);
         }
@@ -118,7 +136,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       const Vec<D>& xi = x[i];
       const bool all = full == nullptr || (*full)[i];
       for_each_candidate(xi, [&](std::int32_t j) {
-        if (j != i && (all || (*full)[j]) && (xi - x[j]).squaredNorm() < r2) buf.push_back(j);
+        if (j != i && (all || (*full)[j]) && periodic_.nearest(xi - x[j]).squaredNorm() < r2) buf.push_back(j);
       });
       out.offsets[i + 1] = static_cast<std::int64_t>(buf.size() - before);
     }
@@ -133,20 +151,22 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
 }
 
 template <int D>
-void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out) {
+void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out,
+                           const Periodicity<D>& periodic) {
   const std::size_t n = x.size();
   out.offsets.assign(n + 1, 0);
   out.indices.clear();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j)
-      if (j != i && (x[i] - x[j]).squaredNorm() < radius * radius) out.indices.push_back(static_cast<std::int32_t>(j));
+      if (j != i && periodic.nearest(x[i] - x[j]).squaredNorm() < radius * radius)
+        out.indices.push_back(static_cast<std::int32_t>(j));
     out.offsets[i + 1] = static_cast<std::int64_t>(out.indices.size());
   }
 }
 
 template class CellList<2>;
 template class CellList<3>;
-template void brute_force_neighbors<2>(const std::vector<Vec<2>>&, Real, NeighborList&);
-template void brute_force_neighbors<3>(const std::vector<Vec<3>>&, Real, NeighborList&);
+template void brute_force_neighbors<2>(const std::vector<Vec<2>>&, Real, NeighborList&, const Periodicity<2>&);
+template void brute_force_neighbors<3>(const std::vector<Vec<3>>&, Real, NeighborList&, const Periodicity<3>&);
 
 }  // namespace isph

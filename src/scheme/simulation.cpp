@@ -65,7 +65,7 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, Sche
   {
     CellList<D> cells;
     NeighborList nl;
-    cells.build(p_.x0, 2.0 * s_.h());
+    cells.build(p_.x0, 2.0 * s_.h(), s_.periodic);
     cells.neighbors(p_.x0, nl);
     std::visit(
         [&](const auto& k) {
@@ -77,7 +77,7 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, Sche
               const auto j = nl.indices[q];
               if (p_.kind[j] != Kind::wall || group_end(j) == 0 || p_.body[j] != p_.body[i]) continue;
               between_sources_.push_back(j);
-              between_weights_.push_back(k.W((p_.x0[i] - p_.x0[j]).norm()));
+              between_weights_.push_back(k.W(s_.periodic.nearest(p_.x0[i] - p_.x0[j]).norm()));
             }
             between_offsets_.push_back(static_cast<std::int64_t>(between_sources_.size()));
           }
@@ -136,15 +136,17 @@ void Simulation<D>::move_boundaries(Real t) {
 
 template <int D>
 void Simulation<D>::update_neighbors() {
-  cells_.build(p_.x, s_.h() * 2.0);
+  cells_.build(p_.x, s_.h() * 2.0, s_.periodic);
   // Boundary particles get only their fluid neighbours: no equation of the scheme
   // couples two boundary particles, and this halves the pairs.
   cells_.neighbors(p_.x, nl_, &is_fluid_);
+  // The kernel of every pair once; the stages up to the correction read it.
+  std::visit([&](const auto& k) { compute_pairs<D>(k, p_.x, nl_, s_.periodic, pc_); }, kernel_);
 }
 
 template <int D>
 void Simulation<D>::detect_free_surface() {
-  std::visit([&](const auto& k) { ops::summation_density<D>(k, p_.x, p_.m, nl_, p_.rho); }, kernel_);
+  ops::summation_density<D>(pc_, p_.m, nl_, p_.rho);
   const Real limit = s_.free_surface_threshold * s_.rho0;
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
@@ -166,28 +168,21 @@ void Simulation<D>::detect_free_surface() {
 }
 
 template <int D>
-template <class K>
-void Simulation<D>::predict_with(const K& k, Real dt) {
+void Simulation<D>::predict(Real dt) {
+  StageTimer timer(times_.predict);
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     v_old_[i] = p_.v[i];
     acc_[i] = is_fluid_[i] ? body_force(p_.x[i], p_.v[i], t_) : Vec<D>::Zero();
   }
-  ops::viscous_acceleration<D>(k, s_.mu, p_.x, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_);
+  ops::viscous_acceleration<D>(pc_, s_.mu, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) v_star_[i] = is_fluid_[i] ? Vec<D>(p_.v[i] + dt * acc_[i]) : p_.v[i];
 }
 
 template <int D>
-void Simulation<D>::predict(Real dt) {
-  StageTimer timer(times_.predict);
-  std::visit([&](const auto& k) { predict_with(k, dt); }, kernel_);
-}
-
-template <int D>
-template <class K>
-void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
+void Simulation<D>::solve_pressure(Real dt) {
   const std::size_t n = p_.size();
   {
     StageTimer timer(times_.assembly);
@@ -226,7 +221,7 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
     // velocity jump between two bodies (the turning tank's dummies beside the barrel's at
     // rest) is not a source of the fluid's pressure. Counted, it gave the corner wall
     // groups, which touch few fluid particles, pressures of -90 kPa.
-    ops::velocity_divergence<D>(k, p_.x, v_star_, p_.m, rho_op_, nl_, want_div_, div_, &is_fluid_);
+    ops::velocity_divergence<D>(pc_, v_star_, p_.m, rho_op_, nl_, want_div_, div_, &is_fluid_);
 
     capacity_.assign(static_cast<std::size_t>(rows), 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -272,7 +267,7 @@ void Simulation<D>::solve_pressure_with(const K& k, Real dt) {
           if (col == i) continue;  // the same unknown on both sides: p_q - p_j = 0
           // Eq. 13 with the sign turned so the diagonal is positive:
           //   sum_j a_qj (p_q - p_j) = -div v*_q / dt,  a_qj = -laplacian_coefficient >= 0.
-          const Real a = -Vq * ops::laplacian_coefficient<D, K>(k, p_.x[q] - p_.x[j], p_.m[j], rho_op_[q], rho_op_[j]);
+          const Real a = -Vq * ops::laplacian_coefficient(pc_.f[e], p_.m[j], rho_op_[q], rho_op_[j]);
           diag += a;
           if (!is_unknown_[col]) continue;  // Dirichlet p = 0 on the free surface
           cols[len] = unknown_of_[col];
@@ -399,14 +394,9 @@ void Simulation<D>::fix_closed_domain() {
 }
 
 template <int D>
-void Simulation<D>::solve_pressure(Real dt) {
-  std::visit([&](const auto& k) { solve_pressure_with(k, dt); }, kernel_);
-}
-
-template <int D>
-template <class K>
-void Simulation<D>::correct_with(const K& k, Real dt) {
-  ops::pressure_gradient<D>(k, p_.x, p_.p, report_.p_background, p_.m, rho_op_, nl_, is_fluid_, acc_);
+void Simulation<D>::correct(Real dt) {
+  StageTimer timer(times_.correct);
+  ops::pressure_gradient<D>(pc_, p_.p, report_.p_background, p_.m, rho_op_, nl_, is_fluid_, acc_);
   const auto n = static_cast<std::int64_t>(p_.size());
   if (s_.surface_gradient_correction) {
     // On a free-surface particle p_i = 0, so Eq. 10 is sum_j V_j p_j grad W_ij / rho:
@@ -421,8 +411,8 @@ void Simulation<D>::correct_with(const K& k, Real dt) {
       Vec<D> g = Vec<D>::Zero();
       for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
         const auto j = nl_.indices[q];
-        const Vec<D> rij = p_.x[i] - p_.x[j];
-        const Vec<D> gw = grad_W<K, D>(k, rij, rij.norm());
+        const Vec<D>& rij = pc_.r[q];
+        const Vec<D>& gw = pc_.gw[q];
         const Real Vj = p_.m[j] / rho_op_[j];
         M.noalias() -= Vj * rij * gw.transpose();
         g += (Vj * (p_.p[j] - p_.p[i])) * gw;
@@ -439,15 +429,10 @@ void Simulation<D>::correct_with(const K& k, Real dt) {
 }
 
 template <int D>
-void Simulation<D>::correct(Real dt) {
-  StageTimer timer(times_.correct);
-  std::visit([&](const auto& k) { correct_with(k, dt); }, kernel_);
-}
-
-template <int D>
 void Simulation<D>::advect(Real dt) {
   StageTimer timer(times_.advect);
   const auto n = static_cast<std::int64_t>(p_.size());
+  const bool wrap = s_.periodic.any();
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     if (!is_fluid_[i]) continue;
@@ -455,6 +440,7 @@ void Simulation<D>::advect(Real dt) {
       p_.x[i] += (0.5 * dt) * (p_.v[i] + v_old_[i]);  // Eq. 7
     else
       p_.x[i] += dt * p_.v[i];
+    if (wrap) p_.x[i] = s_.periodic.wrap(p_.x[i]);
   }
 }
 
@@ -474,7 +460,7 @@ void Simulation<D>::shift_with(const K& k, Real dt) {
     Vec<D> grad_c = Vec<D>::Zero();
     for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
       const auto j = nl_.indices[q];
-      const Vec<D> rij = p_.x[i] - p_.x[j];
+      const Vec<D> rij = s_.periodic.nearest(p_.x[i] - p_.x[j]);  // positions after advection
       const Real r = rij.norm();
       const Real f = k.W(r) / w_dx;
       // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
@@ -487,7 +473,7 @@ void Simulation<D>::shift_with(const K& k, Real dt) {
   }
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)
-    if (is_fluid_[i]) p_.x[i] += acc_[i];
+    if (is_fluid_[i]) p_.x[i] = s_.periodic.wrap(p_.x[i] + acc_[i]);
 }
 
 template <int D>
@@ -511,7 +497,7 @@ void Simulation<D>::keep_off_walls() {
       const auto j = nl_.indices[q];
       if (p_.kind[j] != Kind::wall) continue;
       const Vec<D>& nj = p_.n[j];
-      const Vec<D> r = p_.x[i] - p_.x[j];
+      const Vec<D> r = s_.periodic.nearest(p_.x[i] - p_.x[j]);
       const Real d = r.dot(nj);  // < 0 on the fluid side
       if (d <= -dmin || (r - d * nj).norm() > reach) continue;
       p_.x[i] -= (d + dmin) * nj;
@@ -579,7 +565,7 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
           for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
             const auto j = nl_.indices[q];
             if (is_fluid_[j] || p_.body[j] != body) continue;
-            const Vec<D> rij = p_.x[i] - p_.x[j];
+            const Vec<D> rij = s_.periodic.nearest(p_.x[i] - p_.x[j]);
             const Real r = rij.norm();
             const Vec<D> g = grad_W<K, D>(k, rij, r);
             // The pair forces of Eq. 10 and Eq. 12 on fluid particle i from boundary

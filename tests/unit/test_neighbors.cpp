@@ -89,12 +89,13 @@ std::vector<std::int32_t> sorted_row(const NeighborList& nl, std::size_t i) {
 }
 
 template <int D>
-void expect_same_as_brute_force(const std::vector<Vec<D>>& x, Real radius, const std::string& what) {
+void expect_same_as_brute_force(const std::vector<Vec<D>>& x, Real radius, const std::string& what,
+                                const isph::Periodicity<D>& periodic = {}) {
   CellList<D> cl;
-  cl.build(x, radius);
+  cl.build(x, radius, periodic);
   NeighborList nl, ref;
   cl.neighbors(x, nl);
-  isph::brute_force_neighbors<D>(x, radius, ref);
+  isph::brute_force_neighbors<D>(x, radius, ref, periodic);
   ASSERT_EQ(nl.particles(), x.size()) << what;
   ASSERT_EQ(ref.particles(), x.size()) << what;
   EXPECT_EQ(nl.pairs(), ref.pairs()) << what;
@@ -265,3 +266,42 @@ TEST(CellListTest, EdgeCases) {
 }
 
 }  // namespace
+
+// Periodic axes: the nearest image counts, across the ends of the period, also with a
+// period that is not a whole number of radii and with one axis periodic only.
+template <int D>
+void run_periodic_suite(std::uint32_t seed) {
+  const Real side = 1.0;
+  for (Real radius : {0.1, 0.13, 0.3}) {
+    for (int mask = 1; mask < (1 << D); ++mask) {
+      isph::Periodicity<D> per;
+      per.lo = Vec<D>::Zero();
+      per.hi = Vec<D>::Constant(side);
+      for (int d = 0; d < D; ++d) per.axis[d] = (mask >> d) & 1;
+      const auto x = uniform_points<D>(D == 2 ? 600 : 1500, side, seed + static_cast<std::uint32_t>(mask));
+      expect_same_as_brute_force<D>(x, radius, "periodic mask " + std::to_string(mask) + " r=" + std::to_string(radius),
+                                    per);
+    }
+  }
+}
+
+TEST(CellListTest, PeriodicMatchesBruteForce2D) { run_periodic_suite<2>(99u); }
+TEST(CellListTest, PeriodicMatchesBruteForce3D) { run_periodic_suite<3>(98u); }
+
+TEST(CellListTest, PeriodicNeighboursAcrossTheEnds) {
+  isph::Periodicity<2> per;
+  per.axis = {true, false};
+  per.hi = Vec<2>(1.0, 1.0);
+  const std::vector<Vec<2>> x = {Vec<2>(0.01, 0.5), Vec<2>(0.98, 0.5), Vec<2>(0.5, 0.5)};
+  CellList<2> cl;
+  cl.build(x, 0.1, per);
+  NeighborList nl;
+  cl.neighbors(x, nl);
+  ASSERT_EQ(nl.end(0) - nl.begin(0), 1);
+  EXPECT_EQ(nl.indices[nl.begin(0)], 1);
+  EXPECT_NEAR(per.nearest(x[0] - x[1]).x(), 0.03, 1e-12);
+  EXPECT_NEAR(per.wrap(Vec<2>(1.02, 0.5)).x(), 0.02, 1e-12);
+  EXPECT_NEAR(per.wrap(Vec<2>(-0.02, 0.5)).x(), 0.98, 1e-12);
+  // A period shorter than three radii is refused.
+  EXPECT_THROW(cl.build(x, 0.4, per), std::invalid_argument);
+}

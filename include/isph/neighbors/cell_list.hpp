@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "isph/core/types.hpp"
+#include "isph/neighbors/periodic.hpp"
 
 namespace isph {
 
@@ -21,15 +22,19 @@ struct NeighborList {
   [[nodiscard]] std::size_t pairs() const { return indices.size(); }
 };
 
-/// Uniform grid of square (cubic) cells of side >= radius over the bounding box.
+/// Uniform grid of cells of side >= radius over the bounding box; along a periodic axis
+/// the grid spans [lo, hi) and wraps around.
 template <int D>
 class CellList {
  public:
   /// Bins the positions. The grid is rebuilt from scratch each call; its storage is
-  /// reused, so a time loop does not allocate once the sizes have settled.
-  void build(const std::vector<Vec<D>>& x, Real radius);
+  /// reused, so a time loop does not allocate once the sizes have settled. Along a
+  /// periodic axis the positions must lie in [lo, hi), which must span at least three
+  /// radii (so that the wrapped stencil holds three distinct cells).
+  void build(const std::vector<Vec<D>>& x, Real radius, const Periodicity<D>& periodic = {});
 
-  /// All pairs closer than `radius` (strictly), for every particle. With `full`, a
+  /// All pairs closer than `radius` (strictly; nearest image along periodic axes), for
+  /// every particle. With `full`, a
   /// particle i without full[i] gets only the neighbours j with full[j] (the boundary
   /// particles of an SPH scheme need only their fluid neighbours).
   void neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
@@ -43,8 +48,12 @@ class CellList {
   template <class F>
   void for_each_candidate(const Vec<D>& p, F&& f) const;
 
+  [[nodiscard]] std::int64_t cell_index(const Vec<D>& p, int d) const;
+
   Real radius_ = 0.0;
+  Periodicity<D> periodic_;
   Vec<D> origin_ = Vec<D>::Zero();
+  Vec<D> cell_size_ = Vec<D>::Ones();
   Eigen::Matrix<std::int64_t, D, 1> dims_ = Eigen::Matrix<std::int64_t, D, 1>::Ones();
   std::vector<std::int64_t> cell_start_;  ///< CSR over cells
   std::vector<std::int32_t> sorted_;      ///< particle indices sorted by cell (stable)
@@ -54,6 +63,7 @@ class CellList {
 
 /// Brute-force reference used by the tests: O(N^2), never used in a simulation.
 template <int D>
-void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out);
+void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out,
+                           const Periodicity<D>& periodic = {});
 
 }  // namespace isph

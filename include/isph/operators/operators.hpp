@@ -9,6 +9,7 @@
 
 #include "isph/kernels/kernels.hpp"
 #include "isph/neighbors/cell_list.hpp"
+#include "isph/operators/pairs.hpp"
 
 namespace isph::ops {
 
@@ -140,6 +141,88 @@ void laplacian(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<
     }
     out[i] = s;
   }
+}
+
+// ---------------------------------------------------------------------------------
+// The same formulas over a step's pair cache (pairs.hpp): what the time step uses.
+
+/// Eq. 8 with f = rho, from the cache.
+template <int D>
+void summation_density(const PairCache<D>& pc, const std::vector<Real>& m, const NeighborList& nl,
+                       std::vector<Real>& rho_out) {
+  const auto n = static_cast<std::int64_t>(nl.particles());
+  rho_out.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Real s = m[i] * pc.w0;
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) s += m[nl.indices[k]] * pc.w[k];
+    rho_out[i] = s;
+  }
+}
+
+/// Eq. 11 from the cache (see the direct form above for want and only_from).
+template <int D>
+void velocity_divergence(const PairCache<D>& pc, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
+                         const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& want,
+                         std::vector<Real>& div_out, const std::vector<std::uint8_t>* only_from = nullptr) {
+  const auto n = static_cast<std::int64_t>(nl.particles());
+  div_out.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    const bool all = only_from == nullptr || (*only_from)[i];
+    Real s = 0.0;
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      if (!all && !(*only_from)[j]) continue;
+      s += m[j] * (v[i] - v[j]).dot(pc.gw[k]);
+    }
+    div_out[i] = -s / rho[i];
+  }
+}
+
+/// Eq. 12 (Morris 1997) from the cache; accumulates into acc for the rows with want[i].
+template <int D>
+void viscous_acceleration(const PairCache<D>& pc, Real mu, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
+                          const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& want,
+                          std::vector<Vec<D>>& acc) {
+  const auto n = static_cast<std::int64_t>(nl.particles());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Vec<D> s = Vec<D>::Zero();
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      s += (m[j] * 2.0 * mu * pc.f[k] / (rho[i] * rho[j])) * (v[i] - v[j]);
+    }
+    acc[i] += s;
+  }
+}
+
+/// Eq. 10 with the Hu & Adams background pressure, from the cache.
+template <int D>
+void pressure_gradient(const PairCache<D>& pc, const std::vector<Real>& p, Real p_background,
+                       const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
+                       const std::vector<std::uint8_t>& want, std::vector<Vec<D>>& out) {
+  const auto n = static_cast<std::int64_t>(nl.particles());
+  out.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!want[i]) continue;
+    Vec<D> s = Vec<D>::Zero();
+    const Real pi_ = (p[i] + p_background) / (rho[i] * rho[i]);
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = nl.indices[k];
+      s += (m[j] * (pi_ + (p[j] + p_background) / (rho[j] * rho[j]))) * pc.gw[k];
+    }
+    out[i] = s;
+  }
+}
+
+/// The pair coefficient of Eq. 13 from the cached factor f of pair k.
+[[nodiscard]] inline Real laplacian_coefficient(Real f, Real mj, Real rhoi, Real rhoj) {
+  const Real sr = rhoi + rhoj;
+  return mj * 8.0 / (sr * sr) * f;
 }
 
 }  // namespace isph::ops

@@ -4,6 +4,7 @@
 #include "isph/boundary/motion.hpp"
 #include "isph/kernels/kernels.hpp"
 #include "isph/linalg/solver.hpp"
+#include "isph/neighbors/periodic.hpp"
 
 namespace isph {
 
@@ -66,6 +67,8 @@ struct SchemeSettings {
   Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu
   Real max_dt = 1.0;          ///< upper bound on the step [s]
   FrameSettings frame;
+  /// Periodic axes of the domain (none by default).
+  Periodicity<2> periodic;
 
   [[nodiscard]] Real h() const { return h_over_dx * dx; }
   [[nodiscard]] Real nu() const { return mu / rho0; }

@@ -6,6 +6,7 @@
 #include "isph/boundary/motion.hpp"
 #include "isph/linalg/solver.hpp"
 #include "isph/neighbors/cell_list.hpp"
+#include "isph/operators/pairs.hpp"
 #include "isph/particles/particles.hpp"
 #include "isph/scheme/settings.hpp"
 
@@ -72,6 +73,7 @@ class Simulation {
   [[nodiscard]] const std::vector<Body>& bodies() const { return bodies_; }
   [[nodiscard]] const SchemeSettings& settings() const { return s_; }
   [[nodiscard]] const NeighborList& neighbor_list() const { return nl_; }
+  [[nodiscard]] const PairCache<D>& pairs() const { return pc_; }
   [[nodiscard]] const StageTimes& stage_times() const { return times_; }
   [[nodiscard]] const StepReport& last_report() const { return report_; }
   /// The last pressure system: matrix, right-hand side, and the particle of each row.
@@ -100,12 +102,6 @@ class Simulation {
 
  private:
   template <class K>
-  void predict_with(const K& k, Real dt);
-  template <class K>
-  void solve_pressure_with(const K& k, Real dt);
-  template <class K>
-  void correct_with(const K& k, Real dt);
-  template <class K>
   void shift_with(const K& k, Real dt);
   /// Makes the pressure system of a domain without free surface solvable (settings.closed_domain).
   void fix_closed_domain();
@@ -116,6 +112,7 @@ class Simulation {
   AnyKernel<D> kernel_;
   CellList<D> cells_;
   NeighborList nl_;
+  PairCache<D> pc_;  ///< kernel values of the pairs of nl_, at the positions of update_neighbors()
   Real t_ = 0.0;
   std::int64_t step_ = 0;
 

@@ -1,0 +1,52 @@
+#pragma once
+// The geometry of every neighbour pair of a step, computed once: the separation (nearest
+// image along periodic axes), the kernel, its gradient and the factor of Eq. 12 and 13.
+// Every operator of the step reads it instead of evaluating the kernel again; the
+// operators of operators.hpp that take a kernel and positions are the same formulas
+// evaluated directly (kept for probes and as the tests' reference).
+#include <vector>
+
+#include "isph/kernels/kernels.hpp"
+#include "isph/neighbors/cell_list.hpp"
+#include "isph/neighbors/periodic.hpp"
+
+namespace isph {
+
+template <int D>
+struct PairCache {
+  std::vector<Vec<D>> r;   ///< x_i - x_j (nearest image)
+  std::vector<Real> w;     ///< W_ij
+  std::vector<Vec<D>> gw;  ///< grad_i W_ij
+  std::vector<Real> f;     ///< r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2), Eq. 12 and 13
+  Real w0 = 0.0;           ///< W(0), the particle's own term of Eq. 8
+};
+
+/// Fills the cache for the pairs of `nl`, in its order (parallel, thread-count independent).
+template <int D, class K>
+void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const NeighborList& nl,
+                   const Periodicity<D>& periodic, PairCache<D>& out) {
+  const std::size_t np = nl.pairs();
+  out.r.resize(np);
+  out.w.resize(np);
+  out.gw.resize(np);
+  out.f.resize(np);
+  out.w0 = kernel.W(0.0);
+  const Real eta2 = 0.01 * kernel.h * kernel.h;
+  const auto n = static_cast<std::int64_t>(nl.particles());
+  const bool wrap = periodic.any();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    for (auto e = nl.begin(i); e < nl.end(i); ++e) {
+      const auto j = nl.indices[e];
+      const Vec<D> rij = wrap ? periodic.nearest(x[i] - x[j]) : Vec<D>(x[i] - x[j]);
+      const Real r = rij.norm();
+      const Vec<D> g = grad_W<K, D>(kernel, rij, r);
+      out.r[e] = rij;
+      out.w[e] = kernel.W(r);
+      out.gw[e] = g;
+      out.f[e] = rij.dot(g) / (r * r + eta2);
+    }
+  }
+}
+
+}  // namespace isph
