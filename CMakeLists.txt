@@ -18,6 +18,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(CLI11 CONFIG REQUIRED)
+# giflib (Debian libgif-dev) for the animations of `isph reproduce`.
+find_package(GIF 5 REQUIRED)
 
 # Warnings on for everything we compile; third-party headers come in as SYSTEM.
 add_library(isph_warnings INTERFACE)
@@ -40,7 +42,7 @@ add_library(isph ${ISPH_SOURCES} ${ISPH_BUILTIN_CPP})
 add_library(isph::isph ALIAS isph)
 target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TOMLPP
-  PRIVATE PkgConfig::CAIRO isph_warnings)
+  PRIVATE PkgConfig::CAIRO GIF::GIF isph_warnings)
 # Eigen's own OpenMP in the sparse solve costs more than it gains at the sizes of the
 # paper's case (measured: 3.4 s against 2.6 s for the same 1830 solves); the SPH stages
 # are parallel themselves.

@@ -12,6 +12,7 @@
 #include "isph/case/case.hpp"
 #include "isph/core/error.hpp"
 #include "isph/io/builtin_cases.hpp"
+#include "isph/reproduce/reproduce.hpp"
 #include "isph/run/runner.hpp"
 
 namespace {
@@ -74,6 +75,17 @@ int main(int argc, char** argv) {
   bench->add_option("--set", sets, "override a setting: key=value (repeatable)")->take_all();
   bench->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 4096));
 
+  std::string repro_out = "out/reproduce";
+  bool coarse = false, no_animations = false;
+  auto* reproduce = app.add_subcommand(
+      "reproduce", "the paper's section 6 (Figs. 5-11): seven one-turn runs, figures, metrics.json and report.md");
+  reproduce->add_option("--out", repro_out, "output directory (default out/reproduce)");
+  reproduce->add_option("--set", sets, "override a setting in every run: key=value (repeatable)")->take_all();
+  reproduce->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  reproduce->add_flag("--coarse", coarse, "particle spacing 2.5 mm instead of the paper's 1 mm (a quick look)");
+  reproduce->add_flag("--no-animations", no_animations, "skip the animated GIFs");
+  reproduce->add_flag("--quiet", quiet, "no progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -120,6 +132,20 @@ int main(int argc, char** argv) {
                   s.mean_iterations, s.max_iterations, s.failed_solves, static_cast<long long>(s.wall_contacts));
       std::printf("share of the solve in the step: %.1f %%\n", 100.0 * s.stages.solve / s.wall_seconds);
       print_stages(s);
+      return 0;
+    }
+    if (*reproduce) {
+      isph::reproduce::Options opt;
+      opt.out_dir = repro_out;
+      opt.overrides = sets;
+      opt.coarse = coarse;
+      opt.progress = !quiet;
+      opt.animations = !no_animations;
+      const auto r = isph::reproduce::reproduce(opt);
+      int holds = 0;
+      for (const auto& s : r.statements) holds += s.holds ? 1 : 0;
+      std::printf("done: 7 runs in %.1f s; %d of %zu statements of the paper hold; report in %s\n", r.total_seconds,
+                  holds, r.statements.size(), (opt.out_dir / "report.md").c_str());
       return 0;
     }
     // run

@@ -609,15 +609,18 @@ std::array<double, 3> colormap(double s) {
   return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
 }
 
-void write_png(const std::filesystem::path& path, const PictureSpec& spec) {
+namespace {
+
+/// Draws a picture into a fresh image surface.
+Surface draw_picture(const PictureSpec& spec, const std::string& what) {
   check_spec(spec);
   const auto [lo, hi] = colour_range(spec);
 
-  const Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, spec.width_px, spec.height_px));
-  if (const cairo_status_t s = cairo_surface_status(surface.get()); s != CAIRO_STATUS_SUCCESS) cairo_failure(path, s);
+  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, spec.width_px, spec.height_px));
+  if (const cairo_status_t s = cairo_surface_status(surface.get()); s != CAIRO_STATUS_SUCCESS) cairo_failure(what, s);
   const Context context(cairo_create(surface.get()));
   cairo_t* cr = context.get();
-  if (const cairo_status_t s = cairo_status(cr); s != CAIRO_STATUS_SUCCESS) cairo_failure(path, s);
+  if (const cairo_status_t s = cairo_status(cr); s != CAIRO_STATUS_SUCCESS) cairo_failure(what, s);
 
   cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
   cairo_paint(cr);
@@ -639,15 +642,94 @@ void write_png(const std::filesystem::path& path, const PictureSpec& spec) {
   draw_colour_bar(cr, layout, lo, hi, spec.colorbar_label);
   draw_title(cr, layout, spec.title, spec.width_px);
 
-  if (const cairo_status_t s = cairo_status(cr); s != CAIRO_STATUS_SUCCESS) cairo_failure(path, s);
+  if (const cairo_status_t s = cairo_status(cr); s != CAIRO_STATUS_SUCCESS) cairo_failure(what, s);
   cairo_surface_flush(surface.get());
+  return surface;
+}
 
+void write_surface(const std::filesystem::path& path, cairo_surface_t* surface) {
   std::string png;
-  if (const cairo_status_t s = cairo_surface_write_to_png_stream(surface.get(), append_to_string, &png);
+  if (const cairo_status_t s = cairo_surface_write_to_png_stream(surface, append_to_string, &png);
       s != CAIRO_STATUS_SUCCESS) {
     cairo_failure(path, s);
   }
   write_file_atomic(path, png);
+}
+
+}  // namespace
+
+void write_png(const std::filesystem::path& path, const PictureSpec& spec) {
+  const Surface surface = draw_picture(spec, path.string());
+  write_surface(path, surface.get());
+}
+
+RgbImage render(const PictureSpec& spec) {
+  const Surface surface = draw_picture(spec, "(in memory)");
+  RgbImage img;
+  img.width = spec.width_px;
+  img.height = spec.height_px;
+  img.rgb.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3);
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  for (int y = 0; y < img.height; ++y) {
+    // CAIRO_FORMAT_RGB24 keeps each pixel in a native-endian 32-bit word, 0x00RRGGBB.
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint32_t px = row[x];
+      const std::size_t k = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x));
+      img.rgb[k] = static_cast<std::uint8_t>((px >> 16U) & 0xFFU);
+      img.rgb[k + 1] = static_cast<std::uint8_t>((px >> 8U) & 0xFFU);
+      img.rgb[k + 2] = static_cast<std::uint8_t>(px & 0xFFU);
+    }
+  }
+  return img;
+}
+
+RgbImage tile(const std::vector<RgbImage>& panels, int columns) {
+  if (panels.empty() || columns < 1) throw std::invalid_argument("tile: no panels or no columns");
+  int w = 0, h = 0;
+  for (const auto& p : panels) {
+    w = std::max(w, p.width);
+    h = std::max(h, p.height);
+  }
+  const int cols = std::min<int>(columns, static_cast<int>(panels.size()));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  RgbImage out;
+  out.width = w * cols;
+  out.height = h * rows;
+  out.rgb.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 3, 255);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const int ox = static_cast<int>(k % static_cast<std::size_t>(cols)) * w;
+    const int oy = static_cast<int>(k / static_cast<std::size_t>(cols)) * h;
+    const auto& p = panels[k];
+    for (int y = 0; y < p.height; ++y) {
+      const auto src = p.rgb.begin() + 3 * static_cast<std::ptrdiff_t>(y) * p.width;
+      const auto dst = out.rgb.begin() + 3 * ((static_cast<std::ptrdiff_t>(oy) + y) * out.width + ox);
+      std::copy(src, src + 3 * p.width, dst);
+    }
+  }
+  return out;
+}
+
+void write_png(const std::filesystem::path& path, const RgbImage& image) {
+  if (image.width < 1 || image.height < 1 || image.width > max_image_side || image.height > max_image_side ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
+    throw std::invalid_argument("write_png: image size does not match its pixels");
+  const Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height));
+  if (const cairo_status_t s = cairo_surface_status(surface.get()); s != CAIRO_STATUS_SUCCESS) cairo_failure(path, s);
+  cairo_surface_flush(surface.get());
+  unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  for (int y = 0; y < image.height; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < image.width; ++x) {
+      const std::size_t k = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x));
+      row[x] = (static_cast<std::uint32_t>(image.rgb[k]) << 16U) | (static_cast<std::uint32_t>(image.rgb[k + 1]) << 8U) |
+               static_cast<std::uint32_t>(image.rgb[k + 2]);
+    }
+  }
+  cairo_surface_mark_dirty(surface.get());
+  write_surface(path, surface.get());
 }
 
 }  // namespace isph::io

@@ -50,6 +50,21 @@ struct PictureSpec {
 /// Renders and writes a PNG atomically. Throws isph::OutputError.
 void write_png(const std::filesystem::path& path, const PictureSpec& spec);
 
+/// An 8-bit RGB image, rows top to bottom, 3 bytes per pixel.
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// Renders a picture into memory (for panels and animation frames).
+RgbImage render(const PictureSpec& spec);
+
+/// Panels side by side, `columns` to a row, on white; each cell takes the largest panel's size.
+RgbImage tile(const std::vector<RgbImage>& panels, int columns);
+
+/// Writes an image as a PNG atomically. Throws isph::OutputError.
+void write_png(const std::filesystem::path& path, const RgbImage& image);
+
 /// The colour map (viridis) at s in [0, 1]; exposed for tests.
 std::array<double, 3> colormap(double s);
 
