@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit tests: every tests/unit/*.cpp goes into one executable, each test labelled "unit".
 file(GLOB ISPH_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(isph_unit_tests ${ISPH_UNIT_TESTS})
-target_link_libraries(isph_unit_tests PRIVATE isph::isph GTest::gtest_main PkgConfig::CAIRO isph_warnings)
+target_link_libraries(isph_unit_tests PRIVATE isph::isph GTest::gtest_main PkgConfig::CAIRO GIF::GIF isph_warnings)
 target_compile_definitions(isph_unit_tests PRIVATE
   ISPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -56,7 +56,7 @@ const Palette& gif_palette() {
 }
 
 GifAnimation::GifAnimation(int width, int height, int delay_cs)
-    : width_(width), height_(height), delay_cs_(delay_cs), lookup_(32768, 0xFF) {
+    : width_(width), height_(height), delay_cs_(delay_cs), lookup_(262144, 0xFF) {
   if (width < 1 || height < 1 || width > 65535 || height > 65535)
     throw std::invalid_argument("GifAnimation: size out of range");
   if (delay_cs < 1 || delay_cs > 65535) throw std::invalid_argument("GifAnimation: delay out of range");
@@ -72,11 +72,12 @@ void GifAnimation::add(const RgbImage& frame) {
   std::vector<std::uint8_t> idx(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
   for (std::size_t i = 0; i < idx.size(); ++i) {
     const int r = frame.rgb[3 * i], g = frame.rgb[3 * i + 1], b = frame.rgb[3 * i + 2];
-    const std::size_t key = (static_cast<std::size_t>(r >> 3) << 10U) | (static_cast<std::size_t>(g >> 3) << 5U) |
-                            static_cast<std::size_t>(b >> 3);
+    const std::size_t key = (static_cast<std::size_t>(r >> 2) << 12U) | (static_cast<std::size_t>(g >> 2) << 6U) |
+                            static_cast<std::size_t>(b >> 2);
     if (lookup_[key] == 0xFF) {
-      // Nearest entry to the centre of the 5-bit cell, in plain RGB distance.
-      const int cr = ((r >> 3) << 3) + 4, cg = ((g >> 3) << 3) + 4, cb = ((b >> 3) << 3) + 4;
+      // Nearest entry to the middle of the 6-bit cell (within 2 of every colour in it, so
+      // white stays white and black black), in plain RGB distance.
+      const int cr = ((r >> 2) << 2) + 2, cg = ((g >> 2) << 2) + 2, cb = ((b >> 2) << 2) + 2;
       int best = 0, best_d = 1 << 30;
       for (std::size_t k = 0; k + 1 < pal.size(); ++k) {  // the last entry (magenta) is matched below
         const int d = (cr - pal[k][0]) * (cr - pal[k][0]) + (cg - pal[k][1]) * (cg - pal[k][1]) +

@@ -112,7 +112,9 @@ io::PictureSpec picture(const Snapshot& s, const TankShape& tank, Field field, c
                         const std::string& title, Real omega, Real dx, int width, bool arrows) {
   io::PictureSpec spec;
   spec.width_px = width;
-  spec.height_px = static_cast<int>(0.9 * width);
+  // Height from the box's aspect, plus room for the title and the axis labels.
+  const double aspect = (bounds[3] - bounds[2]) / (bounds[1] - bounds[0]);
+  spec.height_px = static_cast<int>(width * std::clamp(0.15 + 0.8 * aspect, 0.4, 0.95));
   spec.bounds = bounds;
   spec.title = title;
   spec.particle_radius = 0.5 * dx;
@@ -122,7 +124,8 @@ io::PictureSpec picture(const Snapshot& s, const TankShape& tank, Field field, c
     spec.vmin = 0.0;
     spec.vmax = 1.25 * omega * tank.barrel_radius;
   } else {
-    spec.colorbar_label = "pressure [Pa]";  // vmin == vmax: the range of the values
+    spec.colorbar_label = "pressure [Pa]";
+    spec.vmin = spec.vmax = 0.0;  // equal: the range of the values
   }
   for (const auto& q : s.boundary_lab) {
     spec.points.push_back({q.x(), q.y()});
@@ -206,7 +209,7 @@ RunOutput run_one(const PaperRun& r, const Options& opt, std::size_t index, std:
   const bool animate = opt.animations && !opt.out_dir.empty();
   if (animate) {
     const int w = opt.animation_width;
-    gif.emplace(w, static_cast<int>(0.9 * w), 10);
+    gif.emplace(w, static_cast<int>(w * 0.95), 10);
   }
   const Real view = tank.barrel_radius + 5.0 * dx;
   double sum_speed = 0, sum_rel = 0, sum_tq = 0, sum_pw = 0, sum_tq2 = 0, sum_dt = 0;

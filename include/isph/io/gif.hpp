@@ -23,7 +23,7 @@ class GifAnimation {
  private:
   int width_, height_, delay_cs_;
   std::vector<std::vector<std::uint8_t>> frames_;  ///< palette indices, one byte per pixel
-  std::vector<std::uint8_t> lookup_;  ///< nearest palette entry for each 5-5-5-bit colour (0xFF = not yet known)
+  std::vector<std::uint8_t> lookup_;  ///< nearest palette entry for each 6-6-6-bit colour (0xFF = not yet known)
 };
 
 /// The fixed palette, 256 RGB triples (exposed for tests).
