@@ -35,3 +35,11 @@ set_tests_properties(cli.signals PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME cli.kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TARGET_FILE:isph_cli>
   ${CMAKE_CURRENT_BINARY_DIR}/kill_work)
 set_tests_properties(cli.kill PROPERTIES LABELS cli TIMEOUT 120)
+
+# The paper's section 6 at coarse spacing: the seven runs of `isph reproduce` once (one
+# process, so the runs are shared by its tests) and the directions of the paper's figures.
+add_executable(isph_paper_tests paper/test_paper.cpp)
+target_link_libraries(isph_paper_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+target_compile_definitions(isph_paper_tests PRIVATE ISPH_PAPER_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_coarse")
+add_test(NAME paper.coarse COMMAND isph_paper_tests)
+set_tests_properties(paper.coarse PROPERTIES LABELS paper TIMEOUT 900)

@@ -1,0 +1,98 @@
+// The paper's section 6 at coarse spacing (2.5 mm): the seven runs of `isph reproduce`,
+// once, and the directions the paper's figures show. Label `paper`; the numbers and
+// pictures are left in the build tree (paper_coarse/report.md) to look at.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <optional>
+
+#include "isph/reproduce/reproduce.hpp"
+
+using namespace isph;
+using namespace isph::reproduce;
+
+namespace {
+
+class PaperCoarse : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One thread: the seven runs are small (300 fluid particles), and on a shared
+    // machine a second thread waiting at every barrier costs more than it gains.
+    omp_set_num_threads(1);
+    Options opt;
+    opt.out_dir = ISPH_PAPER_OUT_DIR;
+    opt.coarse = true;
+    opt.progress = false;
+    result_.emplace(isph::reproduce::reproduce(opt));
+  }
+  static const Result& result() { return *result_; }
+
+  static Real mean_abs(const RunRecord& r, Real QuadraticFit::*field) {
+    Real s = 0;
+    int n = 0;
+    for (const auto& m : r.moments)
+      if (m.surface.valid) {
+        s += std::abs(m.surface.*field);
+        ++n;
+      }
+    return n ? s / n : 0.0;
+  }
+  static Real largest_pressure(const RunRecord& r) {
+    Real p = -1e300;
+    for (const auto& m : r.moments) p = std::max(p, m.p_max);
+    return p;
+  }
+  static Real mean_shift(Real omega) {
+    Real s = 0;
+    for (int k = 1; k <= 8; ++k) s += result().centrifugal_shift(omega, k);
+    return s / 8;
+  }
+
+ private:
+  static inline std::optional<Result> result_;
+};
+
+}  // namespace
+
+TEST_F(PaperCoarse, EveryRunReachesEveryAlpha) {
+  ASSERT_EQ(result().runs.size(), 7u);
+  for (const auto& r : result().runs) {
+    EXPECT_EQ(r.moments.size(), 8u) << r.run.name;
+    for (int k = 1; k <= 8; ++k) EXPECT_NE(r.at(k), nullptr) << r.run.name << " alpha = " << k << " pi/4";
+  }
+}
+
+TEST_F(PaperCoarse, TheFreeSurfaceTiltsAndCurvesMoreAtHigherSpeed) {
+  const auto& slow = result().run("inertial-0.5");
+  const auto& fast = result().run("inertial-2.5");
+  EXPECT_GT(mean_abs(fast, &QuadraticFit::tilt), mean_abs(slow, &QuadraticFit::tilt));
+  EXPECT_GT(mean_abs(fast, &QuadraticFit::curvature), mean_abs(slow, &QuadraticFit::curvature));
+}
+
+TEST_F(PaperCoarse, TheMeanSpeedGrowsWithOmega) {
+  const Real a = result().run("inertial-0.5").mean_speed, b = result().run("inertial-1.5").mean_speed,
+             c = result().run("inertial-2.5").mean_speed;
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+}
+
+TEST_F(PaperCoarse, TheLargestPressureGrowsWithOmega) {
+  const Real a = largest_pressure(result().run("inertial-0.5")), b = largest_pressure(result().run("inertial-1.5")),
+             c = largest_pressure(result().run("inertial-2.5"));
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+}
+
+TEST_F(PaperCoarse, TheCentrifugalShiftIsLargerAtHigherSpeed) {
+  EXPECT_GT(mean_shift(2.5), mean_shift(0.5));
+}
+
+TEST_F(PaperCoarse, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {
+  const auto* slow = result().run("inertial-0.5").at(6);
+  const auto* fast = result().run("inertial-2.5").at(6);
+  ASSERT_NE(slow, nullptr);
+  ASSERT_NE(fast, nullptr);
+  EXPECT_GT(fast->p_max_zone.across, slow->p_max_zone.across);
+  EXPECT_LT(fast->p_max_zone.height, 1.0 / 3.0) << "the maximum stays in the lower third";
+}
