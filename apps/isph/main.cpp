@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
   reproduce->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
   reproduce->add_flag("--coarse", coarse, "particle spacing 2.5 mm instead of the paper's 1 mm (a quick look)");
   reproduce->add_flag("--no-animations", no_animations, "skip the animated GIFs");
+  std::vector<std::string> only_runs;
+  reproduce->add_option("--runs", only_runs, "only these runs (e.g. inertial-1.5); the paper's statements need all seven")
+      ->delimiter(',');
   reproduce->add_flag("--quiet", quiet, "no progress lines");
 
   try {
@@ -141,11 +144,17 @@ int main(int argc, char** argv) {
       opt.coarse = coarse;
       opt.progress = !quiet;
       opt.animations = !no_animations;
+      opt.only = only_runs;
       const auto r = isph::reproduce::reproduce(opt);
       int holds = 0;
       for (const auto& s : r.statements) holds += s.holds ? 1 : 0;
-      std::printf("done: 7 runs in %.1f s; %d of %zu statements of the paper hold; report in %s\n", r.total_seconds,
-                  holds, r.statements.size(), (opt.out_dir / "report.md").c_str());
+      if (r.statements.empty()) {
+        std::printf("done: %zu runs in %.1f s (the paper's statements need all seven); report in %s\n", r.runs.size(),
+                    r.total_seconds, (opt.out_dir / "report.md").c_str());
+        return 0;
+      }
+      std::printf("done: %zu runs in %.1f s; %d of %zu statements of the paper hold; report in %s\n", r.runs.size(),
+                  r.total_seconds, holds, r.statements.size(), (opt.out_dir / "report.md").c_str());
       return 0;
     }
     // run

@@ -1,5 +1,6 @@
 #include "isph/reproduce/reproduce.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -554,6 +555,12 @@ const MomentMetrics* RunRecord::at(int k) const {
   return nullptr;
 }
 
+bool Result::has(const std::string& name) const {
+  for (const auto& r : runs)
+    if (r.run.name == name) return true;
+  return false;
+}
+
 const RunRecord& Result::run(const std::string& name) const {
   for (const auto& r : runs)
     if (r.run.name == name) return r;
@@ -602,6 +609,7 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   for (const char* w : {"0.5", "1.5", "2.5"}) {
     std::vector<io::RgbImage> panels;
     const std::string name = std::string("inertial-") + w;
+    if (!res.has(name)) continue;
     for (int k = 1; k <= moments_per_turn; ++k)
       panels.push_back(io::render(picture(snap(name, k), tank, Field::speed, {-view, view, -view, view},
                                           std::string("omega = ") + w + " rad/s, alpha = " + alpha_name(k), std::stod(w),
@@ -615,12 +623,14 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
                                      {6, "fig8-velocity-alpha-3pi2.png", "fig11-pressure-alpha-3pi2.png"}}) {
     std::vector<io::RgbImage> vp, pp;
     for (const char* w : {"0.5", "1.5", "2.5"}) {
+      if (!res.has(std::string("inertial-") + w)) continue;
       const auto& s = snap(std::string("inertial-") + w, k);
       const auto box = tank_box(tank, s.fluid.lab_angle, 6.0 * dx);
       const std::string t = std::string("omega = ") + w + " rad/s, alpha = " + alpha_name(k);
       vp.push_back(io::render(picture(s, tank, Field::speed, box, t, std::stod(w), dx, pw, true)));
       pp.push_back(io::render(picture(s, tank, Field::pressure, box, t, std::stod(w), dx, pw, false)));
     }
+    if (vp.empty()) continue;
     io::write_png(dir / "figures" / vel, io::tile(vp, 3));
     io::write_png(dir / "figures" / pres, io::tile(pp, 3));
     figures.push_back(vel);
@@ -630,6 +640,8 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   // panel also draws both runs' fitted free surfaces (red: with, blue: without).
   for (const char* w : {"0.5", "2.5"}) {
     std::vector<io::RgbImage> panels;
+    if (!res.has(std::string("rotating-") + w + "-centrifugal") || !res.has(std::string("rotating-") + w + "-no-centrifugal"))
+      continue;
     const auto& with = snap(std::string("rotating-") + w + "-centrifugal", 2);
     const auto& without = snap(std::string("rotating-") + w + "-no-centrifugal", 2);
     const auto box = tank_box(tank, with.fluid.lab_angle, 3.0 * dx);
@@ -710,7 +722,9 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   {
     bool first = true;
     for (const Real w : {0.5, 2.5})
-      for (int k = 1; k <= moments_per_turn; ++k) {
+      for (int k = 1; k <= moments_per_turn && res.has("rotating-" + fmt(w, 1) + "-centrifugal") &&
+                      res.has("rotating-" + fmt(w, 1) + "-no-centrifugal");
+           ++k) {
         j << (first ? "\n" : ",\n") << "    {\"omega\": " << jnum(w) << ", \"alpha\": " << jnum(k * pi / 4)
           << ", \"shift\": " << jnum(res.centrifugal_shift(w, k)) << "}";
         first = false;
@@ -736,7 +750,9 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   if (opt.overrides.empty()) md << "none";
   for (const auto& o : opt.overrides) md << "`" << o << "` ";
   md << "\n- numbers: `metrics.json`; torque and power at every step: `loads/RUN.csv`; animations: `animations/RUN.gif`\n\n";
-  md << "## The paper's statements and the numbers that test them\n\n| figures | the paper | measured | holds |\n|---|---|---|---|\n";
+  md << "## The paper's statements and the numbers that test them\n\n";
+  if (res.statements.empty()) md << "Not set beside the paper: that needs all seven runs, and this reproduction ran " << res.runs.size() << ".\n\n";
+  else md << "| figures | the paper | measured | holds |\n|---|---|---|---|\n";
   for (const auto& s : res.statements)
     md << "| " << s.figure << " | " << s.claim << " | " << s.measure << (s.note.empty() ? "" : "<br>*" + s.note + "*")
        << " | " << (s.holds ? "yes" : "**no**") << " |\n";
@@ -749,10 +765,11 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   md << "## Figs. 5, 6: particles at alpha = pi/4 ... 2pi\n\nColoured by lab speed, free-surface particles ringed, "
         "dummy particles grey, the barrel circle and the tank drawn.\n\n";
   for (const char* w : {"0.5", "1.5", "2.5"})
-    md << "![omega = " << w << "](figures/fig5-6-particles-omega-" << w << ".png)\n\n";
+    if (res.has(std::string("inertial-") + w)) md << "![omega = " << w << "](figures/fig5-6-particles-omega-" << w << ".png)\n\n";
   md << "Free surface (method: " << methods().at("free_surface") << ")\n\n| omega | alpha | points | tilt [deg] | "
         "curvature [1/m] | bow [mm] | barrel tip [mm] | largest wall gap [mm] (wall) |\n|---|---|---|---|---|---|---|---|\n";
   for (const char* w : {"0.5", "1.5", "2.5"}) {
+    if (!res.has(std::string("inertial-") + w)) continue;
     const auto& r = res.run(std::string("inertial-") + w);
     for (const auto& m : r.moments) {
       const WallGap* g = nullptr;
@@ -764,11 +781,12 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
     }
   }
   md << "\nBarrel tip: " << methods().at("barrel_tip") << "\n\nWall gap: " << methods().at("wall_gap") << "\n\n";
-  md << "## Figs. 7, 8: velocity at alpha = pi/2 and 3pi/2\n\n![pi/2](figures/fig7-velocity-alpha-pi2.png)\n\n"
+  md << "## Figs. 7, 8: velocity at alpha = pi/2 and 3pi/2\n\nColoured by lab speed, arrows: lab velocity.\n\n![pi/2](figures/fig7-velocity-alpha-pi2.png)\n\n"
         "![3pi/2](figures/fig8-velocity-alpha-3pi2.png)\n\n";
   md << "| omega | mean speed, turn [m/s] | relative to the tank [m/s] | at pi/2 | at 3pi/2 | 3pi/2: bottom zone | 3pi/2: "
         "right third |\n|---|---|---|---|---|---|---|\n";
   for (const char* w : {"0.5", "1.5", "2.5"}) {
+    if (!res.has(std::string("inertial-") + w)) continue;
     const auto& r = res.run(std::string("inertial-") + w);
     const auto* m2 = r.at(2);
     const auto* m6 = r.at(6);
@@ -779,13 +797,15 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   md << "\nMethod: " << methods().at("mean_speed") << " " << methods().at("zone_speeds") << "\n\n";
   md << "## Fig. 9: with and without the centrifugal force (turning frame, alpha = pi/2)\n\n";
   for (const char* w : {"0.5", "2.5"})
-    md << "![omega = " << w << "](figures/fig9-centrifugal-omega-" << w << ".png)\n\n";
+    if (res.has(std::string("rotating-") + w + "-centrifugal") && res.has(std::string("rotating-") + w + "-no-centrifugal"))
+      md << "![omega = " << w << "](figures/fig9-centrifugal-omega-" << w << ".png)\n\n";
   md << "Red: the fitted free surface with the centrifugal force; blue: without.\n\n| omega | ";
   for (int k = 1; k <= moments_per_turn; ++k) md << alpha_name(k) << " | ";
   md << "\n|---|";
   for (int k = 1; k <= moments_per_turn; ++k) md << "---|";
   md << "\n";
   for (const Real w : {0.5, 2.5}) {
+    if (!res.has("rotating-" + fmt(w, 1) + "-centrifugal") || !res.has("rotating-" + fmt(w, 1) + "-no-centrifugal")) continue;
     md << "| " << fmt(w, 1) << " | ";
     for (int k = 1; k <= moments_per_turn; ++k) md << mm(res.centrifugal_shift(w, k)) << " | ";
     md << "\n";
@@ -800,6 +820,7 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const char* w : {"0.5", "1.5", "2.5"})
     for (int k : {2, 6}) {
+      if (!res.has(std::string("inertial-") + w)) continue;
       const auto* m = res.run(std::string("inertial-") + w).at(k);
       if (!m) continue;
       md << "| " << w << " | " << alpha_name(k) << " | " << fmt(m->p_min, 1) << " | " << fmt(m->p_max, 1) << " | "
@@ -831,7 +852,18 @@ Result reproduce(const Options& opt) {
   }
   Result res;
   std::vector<RunOutput> outs;
-  const auto runs = paper_runs();
+  std::vector<PaperRun> runs;
+  for (const auto& r : paper_runs())
+    if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), r.name) != opt.only.end()) runs.push_back(r);
+  for (const auto& name : opt.only) {
+    bool known = false;
+    std::string names;
+    for (const auto& r : paper_runs()) {
+      known = known || r.name == name;
+      names += (names.empty() ? "" : ", ") + r.name;
+    }
+    if (!known) throw InputError("--runs: no run named '" + name + "'; the runs are " + names);
+  }
   TankShape tank;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     outs.push_back(run_one(runs[i], opt, i, runs.size()));
@@ -848,7 +880,7 @@ Result reproduce(const Options& opt) {
     tank.start_angle = params.real("revolving_tank.start_angle");
   }
   res.dx = res.runs.front().dx;
-  res.statements = statements(res);
+  if (runs.size() == paper_runs().size()) res.statements = statements(res);
   if (!opt.out_dir.empty()) {
     res.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the report states it
     write_outputs(opt, res, outs, tank);

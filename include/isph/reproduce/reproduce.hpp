@@ -32,6 +32,7 @@ struct Options {
   std::filesystem::path out_dir;          ///< empty: nothing written (tests that only need numbers)
   std::vector<std::string> overrides;     ///< --set key=value, applied to every run after the run's own settings
   bool coarse = false;                    ///< discretisation.spacing = coarse_spacing (before the overrides)
+  std::vector<std::string> only;          ///< names of the runs to do (empty: all seven); statements need all seven
   bool progress = true;                   ///< one line per run on stderr
   bool animations = true;                 ///< an animated GIF per run
   int animation_frames = 48;              ///< frames per turn
@@ -75,9 +76,10 @@ struct Statement {
 
 struct Result {
   std::vector<RunRecord> runs;
-  std::vector<Statement> statements;
+  std::vector<Statement> statements;  ///< empty unless all seven runs were done
   double total_seconds = 0;
   Real dx = 0;
+  [[nodiscard]] bool has(const std::string& name) const;
   /// The run by name; throws std::out_of_range.
   [[nodiscard]] const RunRecord& run(const std::string& name) const;
   /// The centroid shift caused by the centrifugal force at omega (turning-frame runs), at alpha = k pi/4 [m].
