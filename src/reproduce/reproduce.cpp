@@ -833,7 +833,12 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   for (const auto& r : res.runs)
     md << "| " << r.run.name << " | " << fmt_g(r.mean_torque) << " | " << fmt_g(r.rms_torque) << " | "
        << fmt_g(r.mean_power) << " |\n";
-  md << "\nMethod: " << methods().at("torque") << "\n\n";
+  md << "\nMethod: " << methods().at("torque")
+     << " Over a whole turn the fluid's potential and kinetic energy come back, so the mean power should be the "
+        "viscous dissipation, which is positive; it is a small difference of the gravity torque's swings (compare the "
+        "rms torque), so a negative or scattered mean says the load measurement does not resolve it (possible "
+        "causes, not checked: the wall safeguard and particle shifting move fluid without a force that "
+        "load_on_body sees, and the pair forces of single steps are noisy).\n\n";
   md << "## Animations\n\n";
   if (opt.animations)
     for (const auto& r : res.runs) md << "- [" << r.run.name << "](animations/" << r.run.name << ".gif)\n";
