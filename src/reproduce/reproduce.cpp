@@ -469,9 +469,10 @@ std::vector<Statement> statements(const Result& res) {
                        " (at 0.5: across = " + fmt(z0.across, 2) + ")",
                    z.zone == "lower right corner",
                    "The place moves toward the right wall as omega grows (across " + fmt(z0.across, 2) + " -> " +
-                       fmt(z.across, 2) + "), but the hydrostatic head at the barrel arc's middle, lower than its ends "
-                       "by R (1 - cos 0.5) = 12 mm (150 Pa), outweighs the pressure the pushing wall builds at this "
-                       "Reynolds number."});
+                       fmt(z.across, 2) + "), but not into the corner: the hydrostatic head at the barrel arc's middle, lower than its "
+                       "ends by R (1 - cos 0.5) = 12 mm (150 Pa), outweighs the pressure the pushing wall builds "
+                       "in a layer a few particles thick; at a coarse spacing that layer is poorly resolved, so "
+                       "compare at dx = 1 mm."});
   }
   for (auto& st : out)
     if (st.holds) st.note.clear();
