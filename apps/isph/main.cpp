@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <iostream>
 #include <omp.h>
+#include <sys/resource.h>
+
+#include <cmath>
 
 #include "isph/case/case.hpp"
 #include "isph/core/error.hpp"
@@ -74,6 +77,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   bench->add_option("--set", sets, "override a setting: key=value (repeatable)")->take_all();
   bench->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+  long long bench_steps = 0, bench_particles = 0;
+  bench->add_option("--steps", bench_steps, "stop after this many steps (default: run to --time)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--particles", bench_particles,
+                    "about this many fluid particles: the case's spacing scaled by sqrt(fluid / N)")
+      ->check(CLI::PositiveNumber);
 
   std::string repro_out = "out/reproduce";
   bool coarse = false, no_animations = false;
@@ -121,20 +130,36 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) {
-      const auto params = isph::load_case(bench_case, sets);
+      auto params = isph::load_case(bench_case, sets);
+      if (bench_particles > 0) {
+        // A 2D case: the fluid count goes as 1 / dx^2.
+        const auto probe = isph::build_case(params);
+        std::size_t fluid = 0;
+        for (auto k : probe.scene.particles.kind) fluid += k == isph::Kind::fluid;
+        const double dx = probe.scheme.dx * std::sqrt(static_cast<double>(fluid) / static_cast<double>(bench_particles));
+        sets.push_back("discretisation.spacing=" + std::to_string(dx));
+        params = isph::load_case(bench_case, sets);
+      }
       const auto setup = isph::build_case(params);
       isph::RunOptions opt;
       opt.progress = false;
-      opt.end_time = bench_time > 0.0 ? bench_time : setup.end_time;
+      opt.end_time = bench_time > 0.0 && bench_steps == 0 ? bench_time : setup.end_time;
+      opt.max_steps = bench_steps;
       const auto s = isph::run_case(setup, params, opt);
-      std::printf("case %s: %zu particles (%zu fluid), %lld steps to t = %.4g s on %d threads\n", setup.name.c_str(),
-                  s.particles, s.fluid, static_cast<long long>(s.steps), opt.end_time, omp_get_max_threads());
+      std::printf("case %s: %zu particles (%zu fluid, dx = %.4g m), %lld steps to t = %.4g s on %d threads\n",
+                  setup.name.c_str(), s.particles, s.fluid, setup.scheme.dx, static_cast<long long>(s.steps),
+                  s.end_time, omp_get_max_threads());
       std::printf("wall time %.3f s, %.4g particle-steps/s, %.1f ns per particle per step\n", s.wall_seconds,
                   s.particle_steps_per_second, 1e9 / s.particle_steps_per_second);
       std::printf("solver iterations per step: mean %.1f, max %d; failed solves %d; wall safeguard used %lld times\n",
                   s.mean_iterations, s.max_iterations, s.failed_solves, static_cast<long long>(s.wall_contacts));
       std::printf("share of the solve in the step: %.1f %%\n", 100.0 * s.stages.solve / s.wall_seconds);
       print_stages(s);
+      rusage usage{};
+      getrusage(RUSAGE_SELF, &usage);
+      const double peak = static_cast<double>(usage.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB on Linux
+      std::printf("peak memory %.1f MB (%.0f bytes per particle, including the program)\n", peak / 1e6,
+                  peak / static_cast<double>(std::max<std::size_t>(s.particles, 1)));
       return 0;
     }
     if (*reproduce) {

@@ -366,6 +366,10 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       sum.stopped = true;
       break;
     }
+    if (opt.max_steps > 0 && sim.steps() - first_step >= opt.max_steps) {
+      save_state();
+      break;
+    }
     if (opt.progress && (seconds_since(last_progress) > 0.5 || sim.time() >= end - eps)) {
       last_progress = Clock::now();
       const double el = seconds_since(t_start);

@@ -16,6 +16,7 @@ struct RunOptions {
   std::filesystem::path out_dir;  ///< empty: no files written (tests, benchmarks)
   bool progress = true;           ///< a progress line on stderr
   Real end_time = -1.0;           ///< < 0: the case's own end time
+  std::int64_t max_steps = 0;     ///< > 0: stop after this many steps (benchmarks)
   /// Called after every step (tests use it to check invariants at every frame).
   std::function<void(const Simulation<2>&, const CaseSetup&)> on_step;
   /// Asked after every step; when it returns true the run writes its state as a frame
