@@ -123,14 +123,23 @@ Real Simulation<D>::stable_time_step() const {
 
 template <int D>
 void Simulation<D>::move_boundaries(Real t) {
+  // Each body's rotation at t once (the same cos and sin for all its particles).
+  pose_.resize(bodies_.size());
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const Real theta = bodies_[b].position.angle(t);
+    pose_[b] = {std::cos(theta), std::sin(theta)};
+  }
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     if (is_fluid_[i]) continue;
     const Body& b = bodies_[p_.body[i]];
-    p_.x[i] = b.position_at(p_.x0[i], t);
+    const auto [c, sn] = pose_[p_.body[i]];
+    auto turn = [c = c, sn = sn](const Vec<D>& a) { return Vec<D>(c * a.x() - sn * a.y(), sn * a.x() + c * a.y()); };
+    const Vec<D>& centre = b.position.centre;
+    p_.x[i] = b.position.kind == MotionLaw::Kind::fixed ? p_.x0[i] : Vec<D>(centre + turn(p_.x0[i] - centre));
     p_.v[i] = b.velocity_at(p_.x[i], t);
-    p_.n[i] = b.direction_at(p_.n0[i], t);
+    p_.n[i] = turn(p_.n0[i]);
   }
 }
 

@@ -119,6 +119,7 @@ class Simulation {
   // Scratch arrays of the scheme, kept here and reused so that the time loop does not
   // allocate once sizes settle.
   std::vector<Vec<D>> v_old_, v_star_, acc_;
+  std::vector<std::pair<Real, Real>> pose_;  ///< cos and sin of each body's angle, this step
   std::vector<Real> rho_op_, div_;
   std::vector<std::uint8_t> is_fluid_, is_unknown_, want_div_;
   // Wall particles between dummy columns: their pressure sources and fixed weights (CSR).
