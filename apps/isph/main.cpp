@@ -118,6 +118,9 @@ int main(int argc, char** argv) {
                   s.particle_steps_per_second, 1e9 / s.particle_steps_per_second);
       std::printf("solver iterations per step: mean %.1f, max %d; failed solves %d; wall safeguard used %lld times\n",
                   s.mean_iterations, s.max_iterations, s.failed_solves, static_cast<long long>(s.wall_contacts));
+      if (setup.scheme.viscous_scheme == isph::ViscousScheme::backward_euler)
+        std::printf("implicit viscous iterations per step (both components): mean %.1f, max %d\n",
+                    s.mean_viscous_iterations, s.max_viscous_iterations);
       std::printf("share of the solve in the step: %.1f %%\n", 100.0 * s.stages.solve / s.wall_seconds);
       print_stages(s);
       return 0;

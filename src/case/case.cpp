@@ -149,10 +149,22 @@ io::Schema make_schema() {
 
   s.add(real("time.cfl", "0.25", "Eq. 14 velocity factor: dt <= cfl h / v_max", 0.0, 1.0, true));
   s.add(real("time.force_factor", "0.25", "Eq. 14 force factor: dt <= f sqrt(h / |F|)", 0.0, 1.0, true));
-  s.add(real("time.viscous_factor", "0.125", "viscous limit (Morris 1997): dt <= v h^2 / nu", 0.0, 0.5, true));
+  s.add(real("time.viscous_factor", "0.125",
+             "viscous limit (Morris 1997): dt <= v h^2 / nu; with the implicit viscous step there is none", 0.0, 0.5,
+             true));
+  s.add(word("time.viscous_scheme", "explicit", {"explicit", "implicit"},
+             "viscous term of the prediction (Eq. 4, 12): the paper's explicit step, limited by "
+             "time.viscous_factor, or backward Euler (conjugate gradients), with no viscous limit on the stable "
+             "step nor on time.fixed_step (docs/numerics.md)"));
+  s.add(real("time.viscous_tolerance", "1e-6",
+             "implicit viscous step: stop at this normalised residual |b - Ax| / |b| (iteration limit "
+             "pressure.max_iterations); unused with the explicit step",
+             0.0, 0.5, true));
   s.add(real("time.max_step", "0.01", "largest time step [s]", 0.0, {}, true));
   s.add(real("time.fixed_step", "0.0",
-             "a fixed time step [s]; 0 = the stable step of Eq. 14 and the viscous limit, every step", 0.0));
+             "a fixed time step [s]; 0 = the stable step of Eq. 14 and the viscous limit (explicit viscous step "
+             "only), every step",
+             0.0));
 
   s.add(real("output.frame_interval", "0.1", "simulated time between VTK frames [s]", 0.0, {}, true));
   s.add(real("output.checkpoint_interval", "0.0",
@@ -222,6 +234,10 @@ CaseSetup build_case(const io::Parameters& p) {
   s.cfl = p.real("time.cfl");
   s.force_factor = p.real("time.force_factor");
   s.viscous_factor = p.real("time.viscous_factor");
+  s.viscous_scheme =
+      p.string("time.viscous_scheme") == "implicit" ? ViscousScheme::backward_euler : ViscousScheme::forward_euler;
+  s.viscous_solver.tolerance = p.real("time.viscous_tolerance");
+  s.viscous_solver.max_iterations = s.solver.max_iterations;
   s.max_dt = p.real("time.max_step");
   c.fixed_step = p.real("time.fixed_step");
   c.fixed_step_origin = where("time.fixed_step");

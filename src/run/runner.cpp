@@ -169,7 +169,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     series.emplace(opt.out_dir / "frames.pvd");
     diag = io::LineAppender(opt.out_dir / "diagnostics.csv", true);
     diag.line("step,t,alpha,dt,iterations,residual,converged,kinetic_energy,max_speed,min_pressure,max_pressure,"
-              "fluid_volume,free_surface_particles,wall_contacts,wall_time");
+              "fluid_volume,free_surface_particles,wall_contacts,viscous_iterations,wall_time");
   }
   std::int64_t checkpoint_k = 1;
   auto last_checkpoint = Clock::now();
@@ -225,7 +225,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   while (next_picture < c.output.picture_times.size() && c.output.picture_times[next_picture] <= sim.time() + eps)
     ++next_picture;
   int failed_in_row = 0;
-  long long iter_total = 0;
+  long long iter_total = 0, viscous_total = 0;
   auto last_progress = Clock::now() - std::chrono::seconds(10);
 
   // A fixed step above the stability limits is refused before any work.
@@ -236,8 +236,11 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     if (c.fixed_step <= limit * (1.0 + 1e-12)) return;
     std::ostringstream msg;
     msg << c.fixed_step_origin << " = " << c.fixed_step << " s is above the stability limit " << limit
-        << " s (velocity term 0.25 h/v_max: " << l[0] << " s, force term 0.25 sqrt(h/|F|): " << l[1]
-        << " s, viscous term 0.125 h^2/nu: " << l[2] << " s, time.max_step: " << c.scheme.max_dt << " s)";
+        << " s (velocity term 0.25 h/v_max: " << l[0] << " s, force term 0.25 sqrt(h/|F|): " << l[1] << " s, "
+        << (c.scheme.viscous_scheme == ViscousScheme::backward_euler
+                ? std::string("no viscous term (implicit)")
+                : "viscous term 0.125 h^2/nu: " + std::to_string(l[2]) + " s")
+        << ", time.max_step: " << c.scheme.max_dt << " s)";
     if (at_start) throw InputError(msg.str());
     msg << " at t = " << sim.time() << " s";
     save_state();  // the state now is the last good one
@@ -281,13 +284,19 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     iter_total += r.iterations;
     sum.wall_contacts += r.wall_contacts;
     sum.max_iterations = std::max(sum.max_iterations, r.iterations);
-    if (!r.converged) {
+    viscous_total += r.viscous_iterations;
+    sum.max_viscous_iterations = std::max(sum.max_viscous_iterations, r.viscous_iterations);
+    if (!r.converged || !r.viscous_converged) {
       ++sum.failed_solves;
       if (++failed_in_row >= c.max_failed_solves) {
         write_last_good_state();
+        // The implicit viscous solve counts like the pressure solve; the message names the one that failed.
+        const bool pressure = !r.converged;
         std::ostringstream msg;
-        msg << "the pressure solve missed its tolerance " << failed_in_row << " steps in a row (step " << sim.steps()
-            << ", t = " << sim.time() << " s, residual " << r.residual << " after " << r.iterations
+        msg << "the " << (pressure ? "pressure" : "implicit viscous") << " solve missed its tolerance "
+            << failed_in_row << " steps in a row (step " << sim.steps() << ", t = " << sim.time() << " s, residual "
+            << (pressure ? r.residual : r.viscous_residual) << " after "
+            << (pressure ? r.iterations : r.viscous_iterations)
             << " iterations); the state before that step is written as the last frame and checkpoint. "
                "Try a larger pressure.max_iterations or a smaller time step";
         throw DivergenceError(msg.str());
@@ -321,7 +330,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       row.precision(10);
       row << sim.steps() << ',' << sim.time() << ',' << turn_angle(c.turn, sim.time()) << ',' << r.dt << ','
            << r.iterations << ',' << r.residual << ',' << (r.converged ? 1 : 0) << ',' << d.ke << ',' << d.vmax << ','
-           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << r.wall_contacts << ',' << seconds_since(t_start);
+           << d.pmin << ',' << d.pmax << ',' << d.volume << ',' << r.free_surface << ',' << r.wall_contacts << ','
+           << r.viscous_iterations << ',' << seconds_since(t_start);
       diag.line(row.str());
     }
     const bool at_frame = sim.time() >= next_frame - eps;
@@ -372,6 +382,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   sum.particle_steps_per_second =
       static_cast<double>(sum.steps) * static_cast<double>(sum.particles) / std::max(sum.wall_seconds, 1e-9);
   sum.mean_iterations = sum.steps ? static_cast<double>(iter_total) / static_cast<double>(sum.steps) : 0.0;
+  sum.mean_viscous_iterations = sum.steps ? static_cast<double>(viscous_total) / static_cast<double>(sum.steps) : 0.0;
   sum.final_volume = fluid_volume(sim.particles());
   return sum;
 }

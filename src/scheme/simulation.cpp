@@ -112,7 +112,9 @@ std::array<Real, 3> Simulation<D>::time_step_limits() const {
   const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
   return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
           fmax > 0.0 ? s_.force_factor * std::sqrt(h / fmax) : inf,  // Eq. 14, force term
-          s_.nu() > 0.0 ? s_.viscous_factor * h * h / s_.nu() : inf};  // Morris (1997)
+          // Morris (1997); the implicit viscous step has no such limit.
+          s_.nu() > 0.0 && s_.viscous_scheme == ViscousScheme::forward_euler ? s_.viscous_factor * h * h / s_.nu()
+                                                                             : inf};
 }
 
 template <int D>
@@ -173,6 +175,21 @@ void Simulation<D>::predict_with(const K& k, Real dt) {
   for (std::int64_t i = 0; i < n; ++i) {
     v_old_[i] = p_.v[i];
     acc_[i] = is_fluid_[i] ? body_force(p_.x[i], p_.v[i], t_) : Vec<D>::Zero();
+  }
+  if (s_.viscous_scheme == ViscousScheme::backward_euler) {
+    // (I - dt L) v~ = v^n, warm-started from v^n, then v* = v~ + dt F: the body force is
+    // added after the implicit viscous sub-step, not diffused by it, or the part of it
+    // that the pressure balances leaks into the no-slip walls (docs/numerics.md).
+    std::copy(p_.v.begin(), p_.v.end(), v_star_.begin());
+    viscous_.assemble(k, s_.mu, dt, p_.x, p_.v, p_.m, rho_op_, nl_, is_fluid_);
+    const auto res = viscous_.solve(p_.v, v_star_, s_.viscous_solver);
+    report_.viscous_iterations = res.iterations;
+    report_.viscous_residual = res.residual;
+    report_.viscous_converged = res.converged;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+      if (is_fluid_[i]) v_star_[i] += dt * acc_[i];
+    return;
   }
   ops::viscous_acceleration<D>(k, s_.mu, p_.x, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_);
 #pragma omp parallel for schedule(static)

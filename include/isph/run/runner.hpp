@@ -35,7 +35,10 @@ struct RunSummary {
   double output_seconds = 0.0;
   int max_iterations = 0;
   double mean_iterations = 0.0;
-  int failed_solves = 0;
+  /// The implicit viscous solve (both components together per step); 0 with the explicit step.
+  int max_viscous_iterations = 0;
+  double mean_viscous_iterations = 0.0;
+  int failed_solves = 0;  ///< steps in which the pressure or the implicit viscous solve missed its tolerance
   std::int64_t wall_contacts = 0;  ///< particle-steps in which the wall safeguard acted
   Real initial_volume = 0.0, final_volume = 0.0;  ///< sum m / rho over the fluid
   bool stopped = false;  ///< stopped on request before the end time

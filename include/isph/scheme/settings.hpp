@@ -16,6 +16,11 @@ enum class SourceTerm { divergence_free, density_invariant };
 /// incompressible fluid, or the summation density of Eq. 8.
 enum class OperatorDensity { reference, summation };
 
+/// The viscous term of the prediction (Eq. 4, 12): the paper's explicit step, or the
+/// implicit (backward Euler) step of scheme/implicit_viscosity.hpp, which has no viscous
+/// time-step limit.
+enum class ViscousScheme { forward_euler, backward_euler };
+
 /// The frame the equations are solved in. In the frame turning with `rotation`,
 /// gravity turns, and the centrifugal, Coriolis and Euler forces are body forces.
 struct FrameSettings {
@@ -49,7 +54,10 @@ struct SchemeSettings {
   linalg::SolverSettings solver;
   Real cfl = 0.25;            ///< Eq. 14, velocity term
   Real force_factor = 0.25;   ///< Eq. 14, body-force term
-  Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu
+  Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu (explicit viscous step only)
+  ViscousScheme viscous_scheme = ViscousScheme::forward_euler;
+  /// The implicit viscous solve: conjugate gradients + Jacobi, relative residual 1e-6.
+  linalg::SolverSettings viscous_solver{linalg::SolverType::cg, linalg::Preconditioner::jacobi, 1e-6, 1000};
   Real max_dt = 1.0;          ///< upper bound on the step [s]
   FrameSettings frame;
 

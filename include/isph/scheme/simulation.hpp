@@ -7,6 +7,7 @@
 #include "isph/linalg/solver.hpp"
 #include "isph/neighbors/cell_list.hpp"
 #include "isph/particles/particles.hpp"
+#include "isph/scheme/implicit_viscosity.hpp"
 #include "isph/scheme/settings.hpp"
 
 namespace isph {
@@ -21,6 +22,10 @@ struct StepReport {
   std::size_t free_surface = 0;  ///< fluid particles flagged free surface
   Real p_background = 0.0;
   std::size_t wall_contacts = 0;  ///< fluid particles put back off a wall line this step
+  // The implicit viscous solve (viscous_scheme = backward_euler; zeros otherwise).
+  int viscous_iterations = 0;  ///< both components together
+  Real viscous_residual = 0.0;
+  bool viscous_converged = true;
 };
 
 /// Wall-clock seconds spent in each stage, summed over steps.
@@ -41,7 +46,8 @@ class Simulation {
 
   /// The stable step (Eq. 14 and the viscous limit) for the present state.
   [[nodiscard]] Real stable_time_step() const;
-  /// The three limits of stable_time_step, for messages: {velocity, force, viscous}.
+  /// The three limits of stable_time_step, for messages: {velocity, force, viscous}
+  /// (the viscous one is infinite with the implicit viscous step).
   [[nodiscard]] std::array<Real, 3> time_step_limits() const;
 
   /// Advances the state by dt. Throws DivergenceError on NaN or Inf.
@@ -51,7 +57,7 @@ class Simulation {
   void move_boundaries(Real t);  ///< positions and velocities of every body's particles from its law
   void update_neighbors();
   void detect_free_surface();      ///< Eq. 8 summation density; below threshold * rho0 -> p = 0
-  void predict(Real dt);           ///< v* = v^n + dt (F + (1/rho) div tau), Eq. 3-4, 12
+  void predict(Real dt);           ///< v* = v^n + dt (F + (1/rho) div tau), Eq. 3-4, 12 (or backward Euler)
   void solve_pressure(Real dt);    ///< div((1/rho) grad p) = div v* / dt, Eq. 5, 11, 13
   void correct(Real dt);           ///< v^{n+1} = v* - dt (1/rho) grad p, Eq. 6, 10
   void advect(Real dt);            ///< r^{n+1} = r^n + dt (v^{n+1} + v^n) / 2, Eq. 7
@@ -78,6 +84,8 @@ class Simulation {
   [[nodiscard]] const linalg::SparseMatrix& pressure_matrix() const { return A_; }
   [[nodiscard]] const linalg::Vector& pressure_rhs() const { return b_; }
   [[nodiscard]] const std::vector<int>& unknown_index() const { return unknown_of_; }
+  /// The last implicit viscous system (viscous_scheme = backward_euler).
+  [[nodiscard]] const ImplicitViscosity<D>& implicit_viscosity() const { return viscous_; }
 
   /// Body force per unit mass on a fluid particle at x with velocity v at time t:
   /// gravity, plus the fictitious forces in a turning frame.
@@ -137,6 +145,7 @@ class Simulation {
   linalg::CsrBuilder csr_;
   linalg::SparseMatrix A_;
   linalg::Vector b_, x_;
+  ImplicitViscosity<D> viscous_;
   StepReport report_;
   StageTimes times_;
 };

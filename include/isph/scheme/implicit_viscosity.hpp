@@ -1,0 +1,70 @@
+#pragma once
+// The implicit (backward Euler) viscous prediction, an option beside the paper's
+// explicit Eq. 4 (docs/numerics.md, "Implicit viscosity"):
+//
+//   (I - dt L) v* = v^n + dt F,
+//
+// with L the Morris (1997) viscous operator of Eq. 12,
+//   (L v)_i = sum_j a_ij (v_j - v_i),
+//   a_ij = -2 mu m_j r_ij . grad_i W_ij / (rho_i rho_j (|r_ij|^2 + 0.01 h^2))  (>= 0),
+// which is linear in the velocities. Every fluid particle has a row; its fluid
+// neighbours are unknowns, its boundary (wall and dummy) neighbours have known
+// velocities (the body's, at the new time) and go to the right-hand side. Both
+// velocity components share one matrix.
+//
+// Row i is multiplied by the mass m_i, so that its pair terms m_i a_ij =
+// -2 mu m_i m_j r_ij . grad W_ij / (rho_i rho_j (...)) are symmetric in i and j for
+// any masses and any operator density. The matrix
+//   A_ii = m_i (1 + dt sum_j a_ij),  A_ij = -dt m_i a_ij  (j fluid),
+// is then symmetric with a positive diagonal and strictly diagonally dominant
+// (the boundary pairs and the m_i add to the diagonal only), hence positive definite:
+// conjugate gradients with the Jacobi preconditioner (linalg::solve) applies.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "isph/core/types.hpp"
+#include "isph/linalg/solver.hpp"
+#include "isph/neighbors/cell_list.hpp"
+
+namespace isph {
+
+template <int D>
+class ImplicitViscosity {
+ public:
+  /// Assembles the system for the particles with fluid[i] (the unknowns, in index
+  /// order): the matrix above, and the boundary part of the right-hand side,
+  /// dt sum_{j boundary} m_i a_ij v_j, from the boundary velocities in v. The neighbour
+  /// list must hold every neighbour of a fluid particle (boundary particles may hold
+  /// fewer: their rows are not used). K is the kernel type (CubicSpline<D>, WendlandC2<D>).
+  template <class K>
+  void assemble(const K& kernel, Real mu, Real dt, const std::vector<Vec<D>>& x, const std::vector<Vec<D>>& v,
+                const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
+                const std::vector<std::uint8_t>& fluid);
+
+  /// Solves the assembled system, one component after the other, for v* at the fluid
+  /// particles, given rhs[i] = v^n_i + dt F_i. On entry v holds the warm start at the
+  /// fluid particles; on exit v* there (other entries untouched). iterations is the sum
+  /// over the components, residual the largest |b - A x| / |b|, converged both.
+  linalg::SolveResult solve(const std::vector<Vec<D>>& rhs, std::vector<Vec<D>>& v, const linalg::SolverSettings& s);
+
+  /// L v at the fluid particles from the assembled matrix and the boundary velocities of
+  /// the assembly (the fluid velocities are those of v): m_i dt (L v)_i =
+  /// m_i v_i - (A v)_i + boundary_i. Other entries of out are set to zero. For tests.
+  void apply_operator(const std::vector<Vec<D>>& v, std::vector<Vec<D>>& out) const;
+
+  [[nodiscard]] const linalg::SparseMatrix& matrix() const { return A_; }
+  /// The row of each particle, -1 for a particle that is not an unknown.
+  [[nodiscard]] const std::vector<int>& row_of() const { return row_of_; }
+
+ private:
+  Real dt_ = 0.0;
+  std::vector<int> row_of_, particle_of_, capacity_;
+  std::vector<Real> mass_;          ///< m_i per row
+  std::vector<Vec<D>> boundary_;    ///< dt sum_{j boundary} m_i a_ij v_j per row
+  linalg::CsrBuilder csr_;
+  linalg::SparseMatrix A_;
+  linalg::Vector b_, x_;  // one component at a time
+};
+
+}  // namespace isph

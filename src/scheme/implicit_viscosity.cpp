@@ -1,0 +1,121 @@
+#include "isph/scheme/implicit_viscosity.hpp"
+
+#include <algorithm>
+
+#include "isph/kernels/kernels.hpp"
+
+namespace isph {
+
+template <int D>
+template <class K>
+void ImplicitViscosity<D>::assemble(const K& kernel, Real mu, Real dt, const std::vector<Vec<D>>& x,
+                                    const std::vector<Vec<D>>& v, const std::vector<Real>& m,
+                                    const std::vector<Real>& rho, const NeighborList& nl,
+                                    const std::vector<std::uint8_t>& fluid) {
+  const std::size_t n = x.size();
+  dt_ = dt;
+  // Storage is reused: once the sizes have settled, nothing here allocates.
+  row_of_.assign(n, -1);
+  particle_of_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!fluid[i]) continue;
+    row_of_[i] = static_cast<int>(particle_of_.size());
+    particle_of_.push_back(static_cast<int>(i));
+  }
+  const int rows = static_cast<int>(particle_of_.size());
+  capacity_.resize(static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; ++r) {
+    const auto i = static_cast<std::size_t>(particle_of_[r]);
+    capacity_[r] = 1 + static_cast<int>(nl.end(i) - nl.begin(i));
+  }
+  csr_.reset(capacity_);
+  mass_.resize(static_cast<std::size_t>(rows));
+  boundary_.resize(static_cast<std::size_t>(rows));
+
+  const Real eta2 = 0.01 * kernel.h * kernel.h;
+  // Each row is written by one thread from its own neighbours in list order: the
+  // matrix is the same for any number of threads.
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int r = 0; r < rows; ++r) {
+    const auto i = static_cast<std::size_t>(particle_of_[r]);
+    int* cols = csr_.cols(r);
+    Real* vals = csr_.vals(r);
+    int len = 1;
+    Real sum = 0.0;
+    Vec<D> bnd = Vec<D>::Zero();
+    for (auto q = nl.begin(i); q < nl.end(i); ++q) {
+      const auto j = static_cast<std::size_t>(nl.indices[q]);
+      const Vec<D> rij = x[i] - x[j];
+      const Real rr = rij.norm();
+      // m_i a_ij of Eq. 12, written so that rows i and j compute the same bits: r_ji =
+      // -r_ij and grad_j W_ji = -grad_i W_ij exactly, and the products are symmetric.
+      const Real a = -2.0 * mu * (m[i] * m[j]) / (rho[i] * rho[j]) * rij.dot(grad_W<K, D>(kernel, rij, rr)) /
+                     (rr * rr + eta2);
+      sum += a;
+      if (fluid[j]) {
+        cols[len] = row_of_[j];
+        vals[len] = -dt * a;
+        ++len;
+      } else {
+        bnd += a * v[j];  // a wall or dummy particle: its velocity is known
+      }
+    }
+    cols[0] = r;
+    vals[0] = m[i] + dt * sum;
+    csr_.finish_row(r, len);
+    mass_[r] = m[i];
+    boundary_[r] = dt * bnd;
+  }
+  csr_.build(A_, rows);
+}
+
+template <int D>
+linalg::SolveResult ImplicitViscosity<D>::solve(const std::vector<Vec<D>>& rhs, std::vector<Vec<D>>& v,
+                                                const linalg::SolverSettings& s) {
+  linalg::SolverSettings cg = s;
+  cg.type = linalg::SolverType::cg;  // the matrix is symmetric positive definite
+  const auto rows = static_cast<Eigen::Index>(particle_of_.size());
+  b_.resize(rows);
+  x_.resize(rows);
+  linalg::SolveResult total{0, 0.0, true};
+  for (int c = 0; c < D; ++c) {
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const auto i = static_cast<std::size_t>(particle_of_[r]);
+      b_[r] = mass_[r] * rhs[i][c] + boundary_[r][c];
+      x_[r] = v[i][c];  // warm start
+    }
+    const auto res = linalg::solve(A_, b_, x_, cg);
+    total.iterations += res.iterations;
+    total.residual = std::max(total.residual, res.residual);
+    total.converged = total.converged && res.converged;
+    for (Eigen::Index r = 0; r < rows; ++r) v[static_cast<std::size_t>(particle_of_[r])][c] = x_[r];
+  }
+  return total;
+}
+
+template <int D>
+void ImplicitViscosity<D>::apply_operator(const std::vector<Vec<D>>& v, std::vector<Vec<D>>& out) const {
+  out.assign(v.size(), Vec<D>::Zero());
+  const auto rows = static_cast<Eigen::Index>(particle_of_.size());
+  linalg::Vector u(rows), Au(rows);
+  for (int c = 0; c < D; ++c) {
+    for (Eigen::Index r = 0; r < rows; ++r) u[r] = v[static_cast<std::size_t>(particle_of_[r])][c];
+    Au = A_ * u;
+    for (Eigen::Index r = 0; r < rows; ++r)
+      out[static_cast<std::size_t>(particle_of_[r])][c] =
+          (mass_[r] * u[r] - Au[r] + boundary_[r][c]) / (dt_ * mass_[r]);
+  }
+}
+
+// The kernels of AnyKernel<2>.
+template class ImplicitViscosity<2>;
+template void ImplicitViscosity<2>::assemble(const CubicSpline<2>&, Real, Real, const std::vector<Vec<2>>&,
+                                             const std::vector<Vec<2>>&, const std::vector<Real>&,
+                                             const std::vector<Real>&, const NeighborList&,
+                                             const std::vector<std::uint8_t>&);
+template void ImplicitViscosity<2>::assemble(const WendlandC2<2>&, Real, Real, const std::vector<Vec<2>>&,
+                                             const std::vector<Vec<2>>&, const std::vector<Real>&,
+                                             const std::vector<Real>&, const NeighborList&,
+                                             const std::vector<std::uint8_t>&);
+
+}  // namespace isph
