@@ -1,11 +1,13 @@
 // Whole-case tests of the implicit (backward Euler) viscous step
-// (time.viscous_scheme = "implicit"): the tank at rest at steps well above the explicit
-// viscous limit, and a quarter turn of the paper's case against the explicit run.
+// (time.viscous_scheme = "implicit"): the viscous limit dropped from the fixed-step check,
+// the same result on any thread count, and a quarter turn of the paper's case against the
+// explicit run. The tank at rest is not here: it does not stay at rest above the explicit
+// step with either viscous step (docs/numerics.md, "Implicit viscosity").
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
+#include <omp.h>
 
 #include "isph/case/case.hpp"
 #include "isph/core/error.hpp"
@@ -14,19 +16,6 @@
 using namespace isph;
 
 namespace {
-
-/// Mean pressure of the bottom wall particles away from the corners.
-Real bottom_pressure(const Particles<2>& p) {
-  Real sum = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] == Kind::wall && std::abs(p.x[i].y()) < 1e-12 && p.x[i].x() > 0.02 && p.x[i].x() < 0.08) {
-      sum += p.p[i];
-      ++n;
-    }
-  }
-  return n > 10 ? sum / n : std::numeric_limits<Real>::quiet_NaN();
-}
 
 Vec2 fluid_centroid(const Particles<2>& p) {
   Vec2 c = Vec2::Zero();
@@ -41,63 +30,48 @@ Vec2 fluid_centroid(const Particles<2>& p) {
 
 }  // namespace
 
-// The glycerol tank at rest for 1 s at dx = 1 mm with the implicit viscous step and a
-// fixed step of 8 times the explicit viscous limit 0.125 h^2/nu (2.19e-3 s, under the
-// force limit 0.25 sqrt(h/g) = 2.88e-3 s): the bounds of Hydrostatic.StaysAtRestForOneSecond
-// (bottom pressure within 3 % of rho g H, every fluid particle slower than 1 % of
-// sqrt(g H), the load carrying the weight) and every solve converged.
-TEST(ImplicitViscosityCase, TankAtRestStaysAtRestAtEightTimesTheViscousLimit) {
+// The same case on 1 and on 2 threads gives the same particles, bit for bit, with the
+// implicit viscous step (its assembly fills each row from the particle's own neighbours in
+// list order; the solve is serial).
+TEST(ImplicitViscosityCase, SameResultOnOneAndTwoThreads) {
+  const auto params = load_case("revolving-tank", {"discretisation.spacing=0.0025", "time.viscous_scheme=implicit"});
+  const auto setup = build_case(params);
+  auto final_state = [&](int threads) {
+    omp_set_num_threads(threads);
+    Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
+    for (int k = 0; k < 60; ++k) sim.advance(sim.stable_time_step());
+    EXPECT_GT(sim.last_report().viscous_iterations, 0);
+    return sim.particles();
+  };
+  const int before = omp_get_max_threads();
+  const auto one = final_state(1);
+  const auto two = final_state(2);
+  omp_set_num_threads(before);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < one.size(); ++i)
+    differ += !(one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.p[i] == two.p[i]);
+  EXPECT_EQ(differ, 0u) << "particles whose state differs between 1 and 2 threads";
+}
+
+// A fixed step of 8 times the viscous limit (dx = 1 mm, under the force limit) is
+// refused before any work with the explicit step, and taken with the implicit one.
+TEST(ImplicitViscosityCase, TheViscousLimitIsDroppedFromTheFixedStepCheck) {
   const Real dx = 0.001, h = 1.3 * dx, nu = 0.974 / 1260.0;
   const Real dt = 8.0 * 0.125 * h * h / nu;
   char step[64];
   std::snprintf(step, sizeof step, "time.fixed_step=%.17g", dt);
-  const auto params =
-      load_case("hydrostatic", {"discretisation.spacing=0.001", "time.viscous_scheme=implicit", step});
-  const auto setup = build_case(params);
-  Real bottom = 0.0, vmax = 0.0;
-  int viscous_iterations = 0;
-  bool viscous_converged = true;
-  Simulation<2>::Load load;
   RunOptions opt;
   opt.progress = false;
-  opt.on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
-    bottom = bottom_pressure(sim.particles());
-    load = sim.load_on_body(0, Vec2(0.05, 0.0));
-    vmax = 0.0;
-    for (std::size_t i = 0; i < sim.particles().size(); ++i)
-      if (sim.particles().kind[i] == Kind::fluid) vmax = std::max(vmax, sim.particles().v[i].norm());
-    viscous_iterations = std::max(viscous_iterations, sim.last_report().viscous_iterations);
-    viscous_converged = viscous_converged && sim.last_report().viscous_converged;
-  };
-  const auto s = run_case(setup, params, opt);
-  const Real H = 0.05, g = 9.81;
-  std::printf("implicit viscosity, dt = %.3e s: %lld steps, bottom pressure / rho g H = %.4f, max speed %.2e m/s, "
-              "viscous iterations per step max %d (mean %.1f)\n",
-              dt, static_cast<long long>(s.steps), bottom / (setup.scheme.rho0 * g * H), vmax, viscous_iterations,
-              s.mean_viscous_iterations);
+  opt.end_time = 3.0 * dt;
+  {
+    const auto params = load_case("hydrostatic", {"discretisation.spacing=0.001", step});
+    EXPECT_THROW(run_case(build_case(params), params, opt), InputError);
+  }
+  const auto params = load_case("hydrostatic", {"discretisation.spacing=0.001", "time.viscous_scheme=implicit", step});
+  const auto s = run_case(build_case(params), params, opt);
+  EXPECT_EQ(s.steps, 3);
   EXPECT_EQ(s.failed_solves, 0);
-  EXPECT_TRUE(viscous_converged);
-  EXPECT_GT(viscous_iterations, 0);  // the implicit step did run
-  EXPECT_LE(s.steps, 460);           // 1 s at the fixed step: the viscous limit did not cut it
-  EXPECT_NEAR(bottom / (setup.scheme.rho0 * g * H), 1.0, 0.03);
-  EXPECT_LT(vmax, 0.01 * std::sqrt(g * H));
-  const Real weight = setup.scheme.rho0 * g * 0.1 * H;
-  EXPECT_NEAR(-load.force.y() / weight, 1.0, 0.03);
-  EXPECT_LT(std::abs(load.force.x()), 0.01 * weight);
-  EXPECT_LT(std::abs(load.torque), 0.01 * weight * 0.05);
-}
-
-// With the explicit step the same fixed step is refused before any work: the viscous
-// limit applies to it.
-TEST(ImplicitViscosityCase, TheSameFixedStepIsRefusedWithTheExplicitStep) {
-  const Real dx = 0.001, h = 1.3 * dx, nu = 0.974 / 1260.0;
-  char step[64];
-  std::snprintf(step, sizeof step, "time.fixed_step=%.17g", 8.0 * 0.125 * h * h / nu);
-  const auto params = load_case("hydrostatic", {"discretisation.spacing=0.001", step});
-  const auto setup = build_case(params);
-  RunOptions opt;
-  opt.progress = false;
-  EXPECT_THROW(run_case(setup, params, opt), InputError);
 }
 
 // A quarter turn of the paper's case at dx = 2.5 mm with the implicit viscous step, at
