@@ -112,3 +112,24 @@ TEST(ImplicitViscosityCase, QuarterTurnCoarseAgreesWithTheExplicitRun) {
   EXPECT_GT(si.mean_viscous_iterations, 0.0);
   EXPECT_LT((c_i - c_e).norm(), 2.0 * dx);
 }
+
+// A viscous solve that misses its tolerance counts like a failed pressure solve: with a
+// tolerance below round-off every viscous solve fails, and after pressure.max_failed_solves
+// of them in a row the run stops with a message that names the viscous solve.
+TEST(ImplicitViscosityCase, AFailedViscousSolveStopsTheRunLikeAFailedPressureSolve) {
+  const auto params = load_case("revolving-tank", {"discretisation.spacing=0.0025", "time.viscous_scheme=implicit",
+                                                   "time.viscous_tolerance=1e-30", "pressure.max_failed_solves=2",
+                                                   "pressure.max_iterations=200"});
+  const auto setup = build_case(params);
+  RunOptions opt;
+  opt.progress = false;
+  opt.end_time = 0.1;
+  try {
+    run_case(setup, params, opt);
+    ADD_FAILURE() << "the run did not stop";
+  } catch (const DivergenceError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the implicit viscous solve missed its tolerance 2 steps in a row"), std::string::npos)
+        << what;
+  }
+}
