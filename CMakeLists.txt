@@ -45,6 +45,10 @@ target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TO
 # paper's case (measured: 3.4 s against 2.6 s for the same 1830 solves); the SPH stages
 # are parallel themselves.
 target_compile_definitions(isph PUBLIC EIGEN_DONT_PARALLELIZE)
+# isph validate reads its published reference tables from data/reference and draws its
+# plots with tools/plot_validation.py (both overridable at run time, see validate.hpp).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/validate/validate.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ISPH_REFDATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data/reference\";ISPH_PLOT_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_validation.py\"")
 
 
 add_executable(isph_cli apps/isph/main.cpp)

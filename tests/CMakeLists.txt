@@ -35,3 +35,11 @@ set_tests_properties(cli.signals PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME cli.kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TARGET_FILE:isph_cli>
   ${CMAKE_CURRENT_BINARY_DIR}/kill_work)
 set_tests_properties(cli.kill PROPERTIES LABELS cli TIMEOUT 120)
+
+# Validation: every isph validate case at its test resolution against its reference
+# (label `validation`; the whole label stays under 10 minutes on 2 cores).
+file(GLOB ISPH_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation_suite/*.cpp)
+add_executable(isph_validation_tests ${ISPH_VALIDATION_TESTS})
+target_link_libraries(isph_validation_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+target_compile_definitions(isph_validation_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(isph_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)

@@ -2,7 +2,7 @@
 //
 // Exit codes: 0 success, 1 unexpected internal error, 2 bad input (case file, --set,
 // arguments), 3 output cannot be written, 4 the run diverged or the pressure solve
-// kept failing (the last state is written).
+// kept failing (the last state is written), 5 a validation case missed its tolerance.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -13,10 +13,11 @@
 #include "isph/core/error.hpp"
 #include "isph/io/builtin_cases.hpp"
 #include "isph/run/runner.hpp"
+#include "isph/validate/validate.hpp"
 
 namespace {
 
-constexpr int exit_internal = 1, exit_input = 2, exit_output = 3, exit_diverged = 4;
+constexpr int exit_internal = 1, exit_input = 2, exit_output = 3, exit_diverged = 4, exit_validation = 5;
 
 // The one piece of global state in the project: a signal handler can only set a flag.
 // The run polls it after every step, finishes that step, writes its state and stops.
@@ -74,6 +75,20 @@ int main(int argc, char** argv) {
   bench->add_option("--set", sets, "override a setting: key=value (repeatable)")->take_all();
   bench->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 4096));
 
+  std::vector<std::string> validate_names, convergence_names;
+  std::string validate_out = "out/validation";
+  bool fine = false;
+  auto* validate = app.add_subcommand(
+      "validate", "run the validation cases against their references; write DIR/report.md; exit 5 if any misses");
+  validate->add_option("names", validate_names, "validation cases (default: all)");
+  validate->add_flag("--fine", fine, "the finer resolution the tolerances are meant for");
+  validate->add_option("--convergence", convergence_names, "run this case at three resolutions, report the order")
+      ->take_all();
+  validate->add_option("--out", validate_out, "report directory (default out/validation)");
+  validate->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+  validate->add_flag("--quiet", quiet, "no progress lines");
+  validate->add_option("--set", sets, "change a setting of every case run, key=value (investigations)")->take_all();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,6 +119,28 @@ int main(int argc, char** argv) {
       std::printf("# %s, every setting resolved. Run it with: isph run FILE\n%s", params.source().c_str(),
                   isph::io::to_toml(params, isph::case_schema()).c_str());
       return 0;
+    }
+    if (*validate) {
+      isph::validate::ReportOptions opt;
+      opt.out_dir = validate_out;
+      opt.resolution = fine ? isph::validate::Resolution::fine : isph::validate::Resolution::standard;
+      opt.progress = !quiet;
+      opt.overrides = sets;
+      const auto report = isph::validate::run_report(validate_names, convergence_names, opt);
+      for (const auto& c : report.cases) {
+        if (!c.error.empty()) std::printf("%-16s the run failed: %s\n", c.name.c_str(), c.error.c_str());
+        for (const auto& m : c.measures)
+          std::printf("%-16s %-72s %10.4g %-3s <= %-8.4g %s\n", c.name.c_str(), m.name.c_str(), m.value,
+                      m.unit.c_str(), m.tolerance, m.pass() ? "pass" : "FAIL");
+      }
+      for (const auto& cv : report.convergence)
+        for (std::size_t k = 0; k < cv.runs.size(); ++k)
+          std::printf("convergence %-12s dx = %-10.4g error %-10.4g%s\n", cv.name.c_str(), cv.runs[k].dx,
+                      cv.runs[k].convergence_error,
+                      k == 0 ? "" : (" order " + std::to_string(cv.orders[k - 1])).c_str());
+      if (!report.plot_status.empty()) std::printf("plots %s\n", report.plot_status.c_str());
+      std::printf("report: %s\n", (opt.out_dir / "report.md").c_str());
+      return report.pass() ? 0 : exit_validation;
     }
     if (*bench) {
       const auto params = isph::load_case(bench_case, sets);

@@ -64,10 +64,13 @@ ParamSpec integer(std::string key, long long def, std::string doc, double min, d
 
 io::Schema make_schema() {
   const std::string rt = "case.geometry=revolving-tank", rect = "case.geometry=rectangular-tank";
+  const std::string circ = "case.geometry=circular-container", ann = "case.geometry=annulus", cav = "case.geometry=cavity";
   io::Schema s;
   s.add(word("case.name", "revolving-tank", {}, "name of the case; the default output directory is out/<name>"));
-  s.add(word("case.geometry", "revolving-tank", {"revolving-tank", "rectangular-tank"},
-             "the geometry: the paper's turning tank, or an open rectangular tank"));
+  s.add(word("case.geometry", "revolving-tank", {"revolving-tank", "rectangular-tank", "circular-container", "annulus",
+                                                 "cavity"},
+             "the geometry: the paper's turning tank, an open rectangular tank, a filled circular container that "
+             "starts to turn, a filled annulus with a turning inner cylinder, or a lid-driven square cavity"));
 
   s.add(real("fluid.density", "1260.0", "reference density rho0 [kg/m^3] (glycerol)", 0.0, {}, true));
   s.add(real("fluid.viscosity", "0.974",
@@ -109,6 +112,30 @@ io::Schema make_schema() {
              false, rect));
   s.add(real("rectangular_tank.fill_height", "0.05", "height of the fluid block [m]", 0.0, {}, true, false, rect));
   s.add(real("rectangular_tank.end_time", "1.0", "simulated time [s]", 0.0, {}, true, false, rect));
+
+  s.add(real("circular_container.radius", "0.05", "radius R of the container [m]", 0.0, {}, true, false, circ));
+  s.add(real("circular_container.angular_velocity", "1.0",
+             "angular velocity the wall turns with [rad/s], counter-clockwise positive", -100.0, 100.0, false, false,
+             circ));
+  s.add(real("circular_container.ramp_time", "0.0", "time over which the wall's speed rises linearly [s]; 0 = impulsive",
+             0.0, {}, false, false, circ));
+  s.add(real("circular_container.end_time", "8.5", "simulated time [s]", 0.0, {}, true, false, circ));
+
+  s.add(real("annulus.inner_radius", "0.025", "radius R1 of the turning inner cylinder [m]", 0.0, {}, true, false, ann));
+  s.add(real("annulus.outer_radius", "0.05", "radius R2 of the fixed outer wall [m]", 0.0, {}, true, false, ann));
+  s.add(real("annulus.inner_angular_velocity", "1.0",
+             "angular velocity of the inner cylinder [rad/s], counter-clockwise positive", -100.0, 100.0, false, false,
+             ann));
+  s.add(real("annulus.ramp_time", "0.0", "time over which the inner cylinder's speed rises linearly [s]; 0 = impulsive",
+             0.0, {}, false, false, ann));
+  s.add(real("annulus.end_time", "4.0", "simulated time [s]", 0.0, {}, true, false, ann));
+
+  s.add(real("cavity.size", "0.1", "side L of the square cavity [m]", 0.0, {}, true, false, cav));
+  s.add(real("cavity.lid_speed", "0.01", "speed U of the lid, sliding to +x [m/s]", 0.0, {}, true, false, cav));
+  s.add(real("cavity.reynolds", "100.0",
+             "Reynolds number U L / nu; sets the viscosity mu = rho0 U L / Re (fluid.viscosity is not used)", 0.0, 1e4,
+             true, false, cav));
+  s.add(real("cavity.end_time", "100.0", "simulated time [s]", 0.0, {}, true, false, cav));
 
   s.add(real("discretisation.spacing", "0.001", "particle spacing dx [m] (the paper's 0.02 x tank depth)", 0.0, {},
              true));
@@ -292,6 +319,62 @@ CaseSetup build_case(const io::Parameters& p) {
       s.frame.centrifugal = p.boolean("revolving_tank.centrifugal");
       s.frame.coriolis = p.boolean("revolving_tank.coriolis");
     }
+  } else if (c.geometry == "circular-container") {
+    geometry::CircularContainerSpec g;
+    g.radius = p.real("circular_container.radius");
+    g.omega = p.real("circular_container.angular_velocity");
+    g.ramp_time = p.real("circular_container.ramp_time");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    if (s.dx > g.radius / 8.0)
+      throw InputError(where("discretisation.spacing") + " = " + std::to_string(s.dx) +
+                       " is too coarse: at least 8 particles must fit across the radius (spacing <= " +
+                       std::to_string(g.radius / 8.0) + ")");
+    check_count(pi * g.radius * g.radius, "container");
+    c.scene = geometry::circular_container(g);
+    c.turn = c.scene.bodies[0].position;
+    c.end_time = p.real("circular_container.end_time");
+  } else if (c.geometry == "annulus") {
+    geometry::AnnulusSpec g;
+    g.inner_radius = p.real("annulus.inner_radius");
+    g.outer_radius = p.real("annulus.outer_radius");
+    g.inner_omega = p.real("annulus.inner_angular_velocity");
+    g.ramp_time = p.real("annulus.ramp_time");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    if (!(g.inner_radius < g.outer_radius))
+      throw InputError(where("annulus.inner_radius") + " = " + std::to_string(g.inner_radius) +
+                       " must be smaller than annulus.outer_radius = " + std::to_string(g.outer_radius));
+    if (s.dx > (g.outer_radius - g.inner_radius) / 8.0)
+      throw InputError(where("discretisation.spacing") + " = " + std::to_string(s.dx) +
+                       " is too coarse: at least 8 particles must fit across the gap (spacing <= " +
+                       std::to_string((g.outer_radius - g.inner_radius) / 8.0) + ")");
+    if (g.inner_radius <= (layers + 1) * s.dx)
+      throw InputError(where("annulus.inner_radius") + " = " + std::to_string(g.inner_radius) +
+                       " leaves no room for the inner cylinder's dummy layers: it must exceed (dummy_layers + 1) x "
+                       "spacing = " + std::to_string((layers + 1) * s.dx));
+    check_count(pi * (g.outer_radius * g.outer_radius - g.inner_radius * g.inner_radius), "annulus");
+    c.scene = geometry::annulus(g);
+    c.turn = c.scene.bodies[geometry::inner_body].position;
+    c.end_time = p.real("annulus.end_time");
+  } else if (c.geometry == "cavity") {
+    geometry::CavitySpec g;
+    g.size = p.real("cavity.size");
+    g.lid_speed = p.real("cavity.lid_speed");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    // The Reynolds number is the setting; the viscosity follows from it.
+    s.mu = s.rho0 * g.lid_speed * g.size / p.real("cavity.reynolds");
+    if (s.dx > g.size / 16.0)
+      throw InputError(where("discretisation.spacing") + " = " + std::to_string(s.dx) +
+                       " is too coarse: at least 16 particles must fit across the cavity (spacing <= " +
+                       std::to_string(g.size / 16.0) + ")");
+    check_count(g.size * g.size, "cavity");
+    c.scene = geometry::cavity(g);
+    c.end_time = p.real("cavity.end_time");
   } else {
     geometry::RectangularTankSpec g;
     g.width = p.real("rectangular_tank.width");

@@ -1,6 +1,7 @@
 #include "isph/geometry/scenes.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace isph::geometry {
@@ -126,6 +127,96 @@ Scene rectangular_tank(const RectangularTankSpec& s) {
   scene.outlines = {walls};
   const Real m = (s.dummy_layers + 1) * s.dx;
   scene.view = {-m, s.width + m, -m, s.height + m};
+  return scene;
+}
+
+namespace {
+
+MotionLaw turning(Real omega, Real ramp_time) {
+  MotionLaw m;
+  m.kind = MotionLaw::Kind::rotation;
+  m.omega = omega;
+  m.ramp_time = ramp_time;
+  return m;
+}
+
+Outline circle_outline(Real r, int body) {
+  Outline o;
+  o.closed = true;
+  o.body = body;
+  for (int k = 0; k < 360; ++k) o.points.push_back(r * Vec2(std::cos(2.0 * pi * k / 360.0), std::sin(2.0 * pi * k / 360.0)));
+  return o;
+}
+
+}  // namespace
+
+Scene circular_container(const CircularContainerSpec& s) {
+  if (!(s.radius > 4.0 * s.dx)) throw std::invalid_argument("circular_container: the radius must hold 4 spacings");
+  Scene scene;
+  scene.bodies = {Body{"container", turning(s.omega, s.ramp_time), {}}};
+  // One closed arc, counter-clockwise around the fluid: the joint of the full circle
+  // with itself is tangent-continuous, so no corner block is added.
+  add_walls(scene, {Piece::arc(Vec2::Zero(), s.radius, 0.0, 2.0 * pi, 0)}, true, s.rho0, s.dx, s.dummy_layers);
+  scene.container.kind = Container::Kind::sector;
+  scene.container.sector = {Vec2::Zero(), 0.0, s.radius, -pi, pi};
+  // Rings at (k + 1/2) dr from the centre, as in the paper's fill (Monaghan 2006).
+  add_fluid(scene, ring_fill(scene.container.sector, s.dx, std::numeric_limits<Real>::infinity()), s.rho0);
+  scene.outlines = {circle_outline(s.radius, -1)};
+  const Real m = s.radius + (s.dummy_layers + 1) * s.dx;
+  scene.view = {-m, m, -m, m};
+  return scene;
+}
+
+Scene annulus(const AnnulusSpec& s) {
+  if (!(s.inner_radius > (s.dummy_layers + 1) * s.dx))
+    throw std::invalid_argument("annulus: the inner cylinder must hold its dummy layers");
+  if (!(s.outer_radius - s.inner_radius > 4.0 * s.dx))
+    throw std::invalid_argument("annulus: the gap must hold 4 spacings");
+  Scene scene;
+  scene.bodies = {Body{"outer", MotionLaw{}, {}}, Body{"inner", turning(s.inner_omega, s.ramp_time), {}}};
+  // Fluid on the left of travel: the outer circle counter-clockwise, the inner one
+  // clockwise (its outward normal, away from the fluid, points to the centre).
+  add_walls(scene, {Piece::arc(Vec2::Zero(), s.outer_radius, 0.0, 2.0 * pi, outer_body)}, true, s.rho0, s.dx,
+            s.dummy_layers);
+  add_walls(scene, {Piece::arc(Vec2::Zero(), s.inner_radius, 2.0 * pi, 0.0, inner_body)}, true, s.rho0, s.dx,
+            s.dummy_layers);
+  scene.container.kind = Container::Kind::sector;
+  scene.container.sector = {Vec2::Zero(), s.inner_radius, s.outer_radius, -pi, pi};
+  add_fluid(scene, ring_fill(scene.container.sector, s.dx, std::numeric_limits<Real>::infinity()), s.rho0);
+  scene.outlines = {circle_outline(s.outer_radius, -1), circle_outline(s.inner_radius, -1)};
+  const Real m = s.outer_radius + (s.dummy_layers + 1) * s.dx;
+  scene.view = {-m, m, -m, m};
+  return scene;
+}
+
+Scene cavity(const CavitySpec& s) {
+  const Real L = s.size;
+  if (!(L > 8.0 * s.dx)) throw std::invalid_argument("cavity: the box must hold 8 spacings");
+  Scene scene;
+  Body lid{"lid", MotionLaw{}, {}};
+  lid.velocity.kind = VelocityLaw::Kind::constant;
+  lid.velocity.constant = Vec2(s.lid_speed, 0.0);
+  scene.bodies = {Body{"box", MotionLaw{}, {}}, lid};
+  // Counter-clockwise: bottom, right, lid (rank 1, so that the fixed walls own the
+  // corners and the lid's velocity jump sits between its end particles and the corners),
+  // left.
+  const std::vector<Piece> chain = {
+      Piece::segment({0.0, 0.0}, {L, 0.0}, 0),
+      Piece::segment({L, 0.0}, {L, L}, 0),
+      Piece::segment({L, L}, {0.0, L}, lid_body, 1),
+      Piece::segment({0.0, L}, {0.0, 0.0}, 0),
+  };
+  add_walls(scene, chain, true, s.rho0, s.dx, s.dummy_layers);
+  add_fluid(scene, lattice_fill(Vec2::Zero(), L, L, s.dx), s.rho0);
+  scene.container.kind = Container::Kind::box;
+  scene.container.lo = {0.0, 0.0};
+  scene.container.hi = {L, L};
+  Outline walls;
+  walls.points = {{0.0, 0.0}, {L, 0.0}, {L, L}, {0.0, L}};
+  walls.closed = true;
+  scene.outlines = {walls};
+  const Real m = (s.dummy_layers + 1) * s.dx;
+  scene.view = {-m, L + m, -m, L + m};
   return scene;
 }
 

@@ -72,6 +72,48 @@ struct RectangularTankSpec {
 
 Scene rectangular_tank(const RectangularTankSpec& spec);
 
+/// A circular container of radius R about the origin, completely filled, whose wall
+/// starts to turn at t = 0 (spin-up, refdata/analytic.md section 4a). One body (0).
+struct CircularContainerSpec {
+  Real radius = 0.05;
+  Real omega = 1.0;      ///< counter-clockwise positive [rad/s]
+  Real ramp_time = 0.0;  ///< 0: impulsive start
+  Real rho0 = 1000.0;
+  Real dx = 0.0025;
+  int dummy_layers = 4;
+};
+
+Scene circular_container(const CircularContainerSpec& spec);
+
+/// The annulus between two circles about the origin, completely filled: the outer
+/// wall (body 0) fixed, the inner cylinder (body 1) turning (circular Couette flow).
+struct AnnulusSpec {
+  Real inner_radius = 0.025, outer_radius = 0.05;
+  Real inner_omega = 1.0;  ///< counter-clockwise positive [rad/s]
+  Real ramp_time = 0.0;
+  Real rho0 = 1000.0;
+  Real dx = 0.0015625;
+  int dummy_layers = 4;
+};
+
+Scene annulus(const AnnulusSpec& spec);
+inline constexpr int outer_body = 0;
+inline constexpr int inner_body = 1;
+
+/// A closed square box [0, L]^2, completely filled, whose top wall (the lid, body 1)
+/// stays in place and slides along itself with speed U (lid-driven cavity). The fixed
+/// walls (body 0) own the lid's corners.
+struct CavitySpec {
+  Real size = 0.1;
+  Real lid_speed = 0.01;
+  Real rho0 = 1000.0;
+  Real dx = 0.0025;
+  int dummy_layers = 4;
+};
+
+Scene cavity(const CavitySpec& spec);
+inline constexpr int lid_body = 1;
+
 /// Body index of the tank and the barrel in revolving_tank().
 inline constexpr int tank_body = 0;
 inline constexpr int barrel_body = 1;

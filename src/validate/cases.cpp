@@ -1,0 +1,666 @@
+// The validation cases: each runs a built-in case (cases/NAME/case.toml) and compares
+// it with its reference (cases/NAME/README.md says which and what is compared).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "isph/case/case.hpp"
+#include "isph/geometry/scenes.hpp"
+#include "isph/core/error.hpp"
+#include "isph/run/runner.hpp"
+#include "isph/validate/probes.hpp"
+#include "isph/validate/validate.hpp"
+
+namespace isph::validate {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// The spacing of a run: the case's own per resolution, or standard / refinement.
+Real spacing(const CaseOptions& o, Real test, Real standard, Real fine) {
+  if (o.refinement > 0.0) return standard / o.refinement;
+  switch (o.resolution) {
+    case Resolution::test: return test;
+    case Resolution::standard: return standard;
+    case Resolution::fine: return fine;
+  }
+  return standard;
+}
+
+/// A measure's tolerance: the one the case is meant to meet (at --fine, and at the
+/// standard resolution and in convergence studies), or the one for the coarse test
+/// resolution of the ctest label, where the discretisation error is larger.
+Real tol(const CaseOptions& o, Real fine, Real test) {
+  return o.resolution == Resolution::test && !(o.refinement > 0.0) ? test : fine;
+}
+
+std::string num(Real v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+/// A built-in case run to `end` with a callback after every step.
+struct CaseRun {
+  CaseSetup setup;
+  RunSummary summary;
+};
+
+CaseRun run_builtin(const std::string& name, std::vector<std::string> sets, Real end, const CaseOptions& o,
+                    const std::function<void(const Simulation<2>&, const CaseSetup&)>& on_step,
+                    const std::function<void(const Simulation<2>&)>& at_end = {}) {
+  sets.emplace_back("output.pictures=false");
+  sets.insert(sets.end(), o.overrides.begin(), o.overrides.end());
+  const auto params = load_case(name, sets);
+  CaseRun r;
+  r.setup = build_case(params);
+  RunOptions opt;
+  opt.progress = o.progress;
+  opt.end_time = end;
+  opt.on_step = [&](const Simulation<2>& sim, const CaseSetup& c) {
+    if (on_step) on_step(sim, c);
+    if (at_end && sim.time() >= end - 1e-9 * std::max<Real>(end, 1.0)) at_end(sim);
+  };
+  r.summary = run_case(r.setup, params, opt);
+  return r;
+}
+
+void fill_common(CaseResult& res, const CaseRun& r) {
+  res.dx = r.setup.scheme.dx;
+  res.fluid = r.summary.fluid;
+  res.steps += r.summary.steps;
+  res.wall_seconds += r.summary.wall_seconds;
+  res.shifting = r.setup.scheme.shifting;
+  if (r.summary.failed_solves > 0)
+    res.notes.push_back(std::to_string(r.summary.failed_solves) + " pressure solves missed their tolerance");
+}
+
+/// Linear interpolation of a sampled history at time t (NaN outside it).
+Real at_time(const std::vector<Real>& ts, const std::vector<Real>& ys, Real t) {
+  if (ts.empty() || t < ts.front() || t > ts.back()) return std::numeric_limits<Real>::quiet_NaN();
+  const auto it = std::lower_bound(ts.begin(), ts.end(), t);
+  const auto k = static_cast<std::size_t>(it - ts.begin());
+  if (k == 0) return ys.front();
+  const Real w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+  return (1.0 - w) * ys[k - 1] + w * ys[k];
+}
+
+void write(const CaseOptions& o, CaseResult& res, const std::string& file, const std::vector<Real>& x,
+           const std::vector<Real>& y, const std::string& label, const std::string& style, int panel) {
+  if (o.dir.empty()) return;
+  write_xy_csv(o.dir / file, x, y);
+  res.series.push_back({file, label, style, panel});
+}
+
+// ---------------------------------------------------------------------------------------
+// hydrostatic: a tank at rest (analytic.md section 5): p = rho g (H - y).
+
+CaseResult hydrostatic(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "hydrostatic";
+  res.reference = "hydrostatics, p = rho g (H - y) (data/reference/analytic.md, section 5)";
+  const Real dx = spacing(o, 0.0025, 0.002, 0.001);
+  const Real end = 2.0;
+  std::vector<Real> ts, vmax;
+  std::vector<Real> py, pp, pe;  // particle heights, pressures, exact pressures at the end
+  Real l2 = 0.0, offset = 0.0, surface_dev = 0.0, speed = 0.0;
+  Real H = 0.0, W = 0.0, rho = 0.0, g = 0.0, surface_mean = 0.0;
+  std::vector<Real> sx, sy;
+  ProbeValues probe;
+  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    Real m = 0.0;
+    const auto& P = sim.particles();
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.kind[i] == Kind::fluid) m = std::max(m, P.v[i].norm());
+    ts.push_back(sim.time());
+    vmax.push_back(m);
+    // The speeds come and go in short bursts (the lattice settling), so the measure is
+    // the largest over the last 0.1 s rather than at one instant.
+    if (sim.time() >= end - 0.1 - 1e-9) speed = std::max(speed, m);
+  };
+  auto at_end = [&](const Simulation<2>& sim) {
+    const auto& P = sim.particles();
+    Real s2 = 0.0, s1 = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (P.kind[i] != Kind::fluid) continue;
+      const Real exact = rho * g * (H - P.x[i].y());
+      s2 += (P.p[i] - exact) * (P.p[i] - exact);
+      s1 += P.p[i] - exact;
+      ++n;
+      py.push_back(P.x[i].y());
+      pp.push_back(P.p[i]);
+      pe.push_back(exact);
+    }
+    l2 = std::sqrt(s2 / n) / (rho * g * H);
+    offset = s1 / n / (rho * g * H);
+    // The surface along vertical probe lines, away from the walls' kernels.
+    const Real h2 = 2.0 * sim.settings().h();
+    const int lines = 21;
+    std::vector<Real> ys;
+    for (int k = 0; k < lines; ++k) {
+      const Real x = h2 + (W - 2.0 * h2) * k / (lines - 1);
+      const Vec2 c = surface_crossing(sim, {x, 0.5 * H}, {x, H + 4.0 * dx}, 200);
+      sx.push_back(x);
+      sy.push_back(c.y());
+      ys.push_back(c.y());
+    }
+    Real mean = 0.0;
+    for (Real y : ys) mean += y / static_cast<Real>(ys.size());
+    for (Real y : ys) surface_dev = std::isnan(y) ? y : std::max(surface_dev, std::abs(y - mean));
+    surface_mean = mean;
+    probe = sample(sim, probe_line({0.5 * W, 0.0}, {0.5 * W, H}, 41));
+  };
+  const auto params = load_case("hydrostatic", {});
+  H = params.real("rectangular_tank.fill_height");
+  W = params.real("rectangular_tank.width");
+  rho = params.real("fluid.density");
+  g = -params.reals("fluid.gravity")[1];
+  const auto r = run_builtin("hydrostatic", {"discretisation.spacing=" + num(dx)}, end, o, on_step, at_end);
+  fill_common(res, r);
+  const Real c = std::sqrt(g * H);
+  res.measures.push_back({"pressure vs depth, L2 error / (rho g H), fluid particles", l2, tol(o, 0.01, 0.025), ""});
+  res.measures.push_back({"largest fluid speed in 1.9 s <= t <= 2 s / sqrt(g H)", speed / c, tol(o, 0.005, 0.025), ""});
+  res.measures.push_back({"free surface (kernel sum 1/2 on 21 vertical probes): largest departure from its mean", surface_dev / dx, tol(o, 0.5, 0.5),
+                          "dx"});
+  res.convergence_error = l2;
+  char b[400];
+  std::snprintf(b, sizeof b, "mean pressure error %+.3g rho g H (the free-surface particles at H - dx/2 hold p = 0)",
+                offset);
+  res.notes.emplace_back(b);
+  std::snprintf(b, sizeof b, "mean free-surface height %.5g m (the fluid was filled to H = %.5g m)", surface_mean, H);
+  res.notes.emplace_back(b);
+  res.panels.push_back({"pressure at t = 2 s", "p [Pa]", "y [m]", false});
+  res.panels.push_back({"largest fluid speed", "t [s]", "max |v| / sqrt(g H)", false});
+  write(o, res, "particles.csv", pp, py, "SPH, fluid particles", "points", 0);
+  std::vector<Real> ey{0.0, H}, ep{rho * g * H, 0.0};
+  write(o, res, "exact.csv", ep, ey, "rho g (H - y)", "line", 0);
+  if (!o.dir.empty()) write_probe_csv(o.dir / "probe.csv", probe);
+  {
+    std::vector<Real> y, p;
+    for (std::size_t k = 0; k < probe.points.size(); ++k) {
+      y.push_back(probe.points[k].y());
+      p.push_back(probe.p[k]);
+    }
+    write(o, res, "probe_p.csv", p, y, "SPH, probes at x = W/2", "markers", 0);
+  }
+  res.panels.push_back({"free surface at t = 2 s", "x [m]", "y [m]", false});
+  write(o, res, "surface.csv", sx, sy, "SPH, kernel sum 1/2", "markers", 2);
+  write(o, res, "surface_flat.csv", {0.0, W}, {H, H}, "y = H", "line", 2);
+  std::vector<Real> vs;
+  for (Real v : vmax) vs.push_back(v / c);
+  write(o, res, "speed.csv", ts, vs, "SPH", "line", 1);
+  write(o, res, "speed_limit.csv", {0.0, end}, {0.005, 0.005}, "tolerance", "line", 1);
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------
+// dam-break: Martin & Moyce (1952), square column n^2 = 1.
+
+CaseResult dam_break(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "dam-break";
+  res.reference = "Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, 312-324, n^2 = 1 (data/reference/martin_moyce_1952_*.csv)";
+  const auto params = load_case("dam-break", {});
+  const Real a = params.real("rectangular_tank.fill_width");
+  const Real g = -params.reals("fluid.gravity")[1];
+  const Real dx = spacing(o, a / 20.0, a / 30.0, a / 50.0);
+  const Real tscale = std::sqrt(a / g);
+  const auto front_ref = read_reference_csv(reference_dir() / "martin_moyce_1952_front.csv");
+  const auto height_ref = read_reference_csv(reference_dir() / "martin_moyce_1952_n2_1_height.csv");
+  const Real Tend = 3.1;
+  const Real width = params.real("rectangular_tank.width");
+  // Two readings of the front and of the height: the SPH surface, where the kernel sum
+  // of the fluid falls to 1/2 along a probe line (dx/2 above the floor; dx/2 off the
+  // wall); and the outermost particle plus dx/2 (the cell it stands for). The verdict
+  // takes the particle for the front (the surge's tongue is too thin for a kernel sum)
+  // and the kernel sum for the height (the column is thick; a particle can stick out).
+  std::vector<Real> T, Z, Hh, Zp, Hp;
+  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    const auto& P = sim.particles();
+    Real front = 0.0, height = 0.0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (P.kind[i] != Kind::fluid) continue;
+      front = std::max(front, P.x[i].x());
+      if (P.x[i].x() < dx) height = std::max(height, P.x[i].y());
+    }
+    T.push_back(sim.time() / tscale);
+    Zp.push_back((front + 0.5 * dx) / a);
+    Hp.push_back((height + 0.5 * dx) / a);
+    const int n = static_cast<int>(std::lround(4.0 * width / dx));
+    Z.push_back(surface_crossing(sim, {0.5 * dx, 0.5 * dx}, {width, 0.5 * dx}, n).x() / a);
+    Hh.push_back(surface_crossing(sim, {0.5 * dx, 0.5 * dx}, {0.5 * dx, 2.0 * a}, n).y() / a);
+  };
+  const auto r = run_builtin("dam-break", {"discretisation.spacing=" + num(dx)}, Tend * tscale, o, on_step);
+  fill_common(res, r);
+  Real worst_front = 0.0, worst_height = 0.0, worst_front_T = 0.0, worst_height_T = 0.0;
+  std::vector<Real> rT, rZ, hT, hH;
+  for (const auto& row : front_ref) {
+    if (row[0] > 3.0 + 1e-12) continue;
+    rT.push_back(row[0]);
+    rZ.push_back(row[1]);
+    const Real e = std::abs(at_time(T, Zp, row[0]) - row[1]) / row[1];
+    if (!(e <= worst_front)) {
+      worst_front = e;
+      worst_front_T = row[0];
+    }
+  }
+  for (const auto& row : height_ref) {
+    if (row[0] <= 0.0 || row[0] > Tend) continue;
+    hT.push_back(row[0]);
+    hH.push_back(row[1]);
+    const Real e = std::abs(at_time(T, Hh, row[0]) - row[1]) / row[1];
+    if (!(e <= worst_height)) {
+      worst_height = e;
+      worst_height_T = row[0];
+    }
+  }
+  Real worst_front_p = 0.0, worst_height_p = 0.0;  // the other readings, for the notes
+  for (const auto& row : front_ref)
+    if (row[0] <= 3.0 + 1e-12) worst_front_p = std::max(worst_front_p, std::abs(at_time(T, Z, row[0]) - row[1]) / row[1]);
+  for (const auto& row : height_ref)
+    if (row[0] > 0.0 && row[0] <= Tend)
+      worst_height_p = std::max(worst_height_p, std::abs(at_time(T, Hp, row[0]) - row[1]) / row[1]);
+  res.measures.push_back({"surge front Z(T) (outermost particle + dx/2), largest relative error at the tabulated T <= 3",
+                          100.0 * worst_front, tol(o, 5.0, 20.0), "%"});
+  res.measures.push_back({"residual height H(tau) at the closed wall (kernel sum 1/2), largest relative error, tau <= 3.1",
+                          100.0 * worst_height, tol(o, 5.0, 15.0), "%"});
+  res.convergence_error = worst_front;
+  char b[400];
+  std::snprintf(b, sizeof b, "largest front error at T = %.2f, largest height error at tau = %.2f (no time shift)",
+                worst_front_T, worst_height_T);
+  res.notes.emplace_back(b);
+  std::snprintf(b, sizeof b,
+                "other readings: the front where the kernel sum falls to 1/2 at dx/2 above the floor (the surge's tongue is one or two particles thick, so the sum flickers about 1/2 there): largest error %.3g %%; the height from the highest particle at the wall + dx/2: %.3g %%",
+                100.0 * worst_front_p, 100.0 * worst_height_p);
+  res.notes.emplace_back(b);
+  // How much of the front's error a shift of Martin & Moyce's time origin could take up
+  // (their release time is not sharply defined): the best uniform shift, for the notes.
+  Real best_shift = 0.0, best_err = worst_front;
+  for (int k = -50; k <= 50; ++k) {
+    const Real sh = 0.01 * k;
+    Real e = 0.0;
+    for (const auto& row : front_ref)
+      if (row[0] <= 3.0 + 1e-12) e = std::max(e, std::abs(at_time(T, Zp, row[0] + sh) - row[1]) / row[1]);
+    if (e < best_err) {
+      best_err = e;
+      best_shift = sh;
+    }
+  }
+  std::snprintf(b, sizeof b,
+                "with the reference's times shifted by the best uniform shift, %+.2f in T, the largest front error "
+                "would be %.3g %% (the verdict uses no shift)",
+                best_shift, 100.0 * best_err);
+  res.notes.emplace_back(b);
+  res.panels.push_back({"surge front", "T = t sqrt(g/a)", "Z = z/a", false});
+  res.panels.push_back({"residual height at the closed wall", "tau = t sqrt(g/a)", "H = h/a", false});
+  write(o, res, "front.csv", T, Z, "SPH, kernel sum 1/2", "line", 0);
+  write(o, res, "front_particle.csv", T, Zp, "SPH, outermost particle", "line", 0);
+  write(o, res, "front_ref.csv", rT, rZ, "Martin & Moyce 1952", "markers", 0);
+  write(o, res, "height.csv", T, Hh, "SPH, kernel sum 1/2", "line", 1);
+  write(o, res, "height_particle.csv", T, Hp, "SPH, outermost particle", "line", 1);
+  write(o, res, "height_ref.csv", hT, hH, "Martin & Moyce 1952", "markers", 1);
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------
+// frames: the paper's case a quarter turn in the inertial and in the turning frame.
+
+CaseResult frames(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "frames";
+  res.reference = "frame invariance: the same flow seen from the inertial and from the turning frame";
+  const Real dx = spacing(o, 0.0025, 0.002, 0.001);
+  const Real quarter = 0.5 * pi / 1.5;
+  struct Track {
+    std::vector<Real> t, cx, cy, hs;
+    std::vector<Real> x, y;  // particles at the end, inertial frame
+  };
+  auto measure_run = [&](const std::string& frame, Track& tr) {
+    auto on_step = [&](const Simulation<2>& sim, const CaseSetup& c) {
+      const auto& P = sim.particles();
+      Vec2 sum = Vec2::Zero();
+      Real hs = 0.0;
+      int n = 0, ns = 0;
+      const bool turning = c.scheme.frame.rotating;
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        if (P.kind[i] != Kind::fluid) continue;
+        // Every position in the inertial frame: the turning frame's coordinates turn
+        // with the tank.
+        const Vec2 x = turning ? c.turn.position(P.x[i], sim.time()) : P.x[i];
+        sum += x;
+        ++n;
+        if (P.free_surface[i]) {
+          hs += x.y();
+          ++ns;
+        }
+      }
+      tr.t.push_back(sim.time());
+      tr.cx.push_back(sum.x() / n);
+      tr.cy.push_back(sum.y() / n);
+      tr.hs.push_back(ns > 0 ? hs / ns : std::numeric_limits<Real>::quiet_NaN());
+    };
+    auto at_end = [&](const Simulation<2>& sim) {
+      const auto& P = sim.particles();
+      const bool turning = sim.settings().frame.rotating;
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        if (P.kind[i] != Kind::fluid) continue;
+        const Vec2 x = turning ? sim.settings().frame.rotation.position(P.x[i], sim.time()) : P.x[i];
+        tr.x.push_back(x.x());
+        tr.y.push_back(x.y());
+      }
+    };
+    const auto r = run_builtin("frames", {"discretisation.spacing=" + num(dx), "revolving_tank.frame=" + frame},
+                               quarter, o, on_step, at_end);
+    fill_common(res, r);
+  };
+  Track in, rot;
+  measure_run("inertial", in);
+  measure_run("rotating", rot);
+  const Real dc = std::hypot(in.cx.back() - rot.cx.back(), in.cy.back() - rot.cy.back());
+  const Real dh = std::abs(in.hs.back() - rot.hs.back());
+  res.measures.push_back({"fluid centroid at a quarter turn, inertial vs turning frame", dc / dx, tol(o, 2.0, 1.0), "dx"});
+  res.measures.push_back({"mean free-surface height at a quarter turn, inertial vs turning frame", dh / dx, tol(o, 2.0, 1.0), "dx"});
+  res.convergence_error = dc;
+  res.panels.push_back({"fluid at a quarter turn (inertial frame)", "x [m]", "y [m]", true});
+  res.panels.push_back({"mean free-surface height", "t [s]", "y [m]", false});
+  write(o, res, "inertial.csv", in.x, in.y, "solved in the inertial frame", "points", 0);
+  write(o, res, "rotating.csv", rot.x, rot.y, "solved in the turning frame, mapped", "points", 0);
+  write(o, res, "surface_inertial.csv", in.t, in.hs, "inertial frame", "line", 1);
+  write(o, res, "surface_rotating.csv", rot.t, rot.hs, "turning frame, mapped", "line", 1);
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------
+// Closed containers: the angle-averaged azimuthal velocity on radial probe lines.
+
+/// v_theta(r) at the radii rs, averaged over `lines` radial probe lines about the origin
+/// (fluid and dummy particles: the dummies carry their wall's velocity).
+std::vector<Real> azimuthal_profile(const Simulation<2>& sim, const std::vector<Real>& rs, int lines) {
+  std::vector<Vec2> pts;
+  for (int l = 0; l < lines; ++l) {
+    const Real th = 2.0 * pi * (l + 0.5) / lines;
+    for (Real r : rs) pts.push_back(r * Vec2(std::cos(th), std::sin(th)));
+  }
+  const auto v = sample(sim, pts, ProbeSource::fluid_and_boundary);
+  std::vector<Real> out(rs.size(), 0.0);
+  for (int l = 0; l < lines; ++l) {
+    const Real th = 2.0 * pi * (l + 0.5) / lines;
+    const Vec2 e(-std::sin(th), std::cos(th));
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      const std::size_t q = static_cast<std::size_t>(l) * rs.size() + k;
+      out[k] += (v.u[q] * e.x() + v.v[q] * e.y()) / lines;
+    }
+  }
+  return out;
+}
+
+std::vector<Real> linspace(Real a, Real b, int n) {
+  std::vector<Real> out;
+  for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * k / (n - 1));
+  return out;
+}
+
+/// The first n positive zeros of f, bracketed on a grid of step `step` and bisected.
+template <class F>
+std::vector<Real> zeros(F f, int n, Real step) {
+  std::vector<Real> out;
+  Real a = step, fa = f(a);
+  while (static_cast<int>(out.size()) < n) {
+    const Real b = a + step, fb = f(b);
+    if ((fa < 0.0) != (fb < 0.0)) {
+      Real lo = a, hi = b, flo = fa;
+      for (int it = 0; it < 100; ++it) {
+        const Real mid = 0.5 * (lo + hi), fm = f(mid);
+        if ((fm < 0.0) == (flo < 0.0)) {
+          lo = mid;
+          flo = fm;
+        } else {
+          hi = mid;
+        }
+      }
+      out.push_back(0.5 * (lo + hi));
+    }
+    a = b;
+    fa = fb;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// spin-up: a filled circular container that starts to turn (data/reference/analytic.md 4a):
+//   v(r, t) = Omega r + sum_n 2 Omega R / (alpha_n J0(alpha_n)) J1(alpha_n r / R) exp(-alpha_n^2 nu t / R^2).
+
+CaseResult spin_up(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "spin-up";
+  res.reference = "2-D viscous spin-up series, data/reference/analytic.md section 4a (derived by separation of variables)";
+  const auto params = load_case("spin-up", {});
+  const Real R = params.real("circular_container.radius");
+  const Real W = params.real("circular_container.angular_velocity");
+  const Real nu = params.real("fluid.viscosity") / params.real("fluid.density");
+  const Real dx = spacing(o, R / 12.0, R / 20.0, R / 32.0);
+  const Real tv = R * R / nu;  // viscous time
+  const auto alpha = zeros([](Real x) { return std::cyl_bessel_j(1.0, x); }, 60, 0.25);
+  auto series = [&](Real r, Real t) {
+    Real v = W * r;
+    for (Real a : alpha)
+      v += 2.0 * W * R / (a * std::cyl_bessel_j(0.0, a)) * std::cyl_bessel_j(1.0, a * r / R) * std::exp(-a * a * nu * t / (R * R));
+    return v;
+  };
+  const std::vector<Real> rs = linspace(0.0, R, 21);
+  const std::vector<Real> when = {0.02 * tv, 0.05 * tv, 0.1 * tv};
+  std::vector<std::vector<Real>> profiles;
+  std::vector<Real> sampled_at;
+  std::vector<Real> final_profile;
+  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    if (sampled_at.size() < when.size() && sim.time() >= when[sampled_at.size()]) {
+      sampled_at.push_back(sim.time());
+      profiles.push_back(azimuthal_profile(sim, rs, 8));
+    }
+  };
+  const Real end = params.real("circular_container.end_time");
+  const auto r = run_builtin("spin-up", {"discretisation.spacing=" + num(dx)}, end, o, on_step,
+                             [&](const Simulation<2>& sim) { final_profile = azimuthal_profile(sim, rs, 8); });
+  fill_common(res, r);
+  Real rigid = 0.0, startup = 0.0;
+  for (std::size_t k = 0; k < rs.size(); ++k)
+    rigid = std::max(rigid, std::abs(final_profile[k] - series(rs[k], end)) / (W * R));
+  Real rigid_exact = 0.0;  // how far the exact solution itself is from rigid rotation at the end
+  for (std::size_t k = 0; k < rs.size(); ++k)
+    rigid_exact = std::max(rigid_exact, std::abs(series(rs[k], end) - W * rs[k]) / (W * R));
+  for (std::size_t s = 0; s < profiles.size(); ++s)
+    for (std::size_t k = 0; k < rs.size(); ++k)
+      startup = std::max(startup, std::abs(profiles[s][k] - series(rs[k], sampled_at[s])) / (W * R));
+  if (profiles.size() < when.size()) startup = std::numeric_limits<Real>::quiet_NaN();
+  Real rigid_sph = 0.0;
+  for (std::size_t k = 0; k < rs.size(); ++k)
+    rigid_sph = std::max(rigid_sph, std::abs(final_profile[k] - W * rs[k]) / (W * R));
+  res.measures.push_back({"rigid rotation at the end: max |v_theta - Omega r| / (Omega R)", 100.0 * rigid_sph, tol(o, 1.0, 2.0), "%"});
+  res.measures.push_back({"start-up at t = 0.02, 0.05, 0.1 R^2/nu: max |v_theta - series| / (Omega R)",
+                          100.0 * startup, tol(o, 2.0, 4.0), "%"});
+  res.convergence_error = startup;
+  char b[400];
+  std::snprintf(b, sizeof b, "at the end (t = %.3g R^2/nu) the series itself is %.2g %% of Omega R from rigid rotation; SPH is %.2g %% from the series",
+                end / tv, 100.0 * rigid_exact, 100.0 * rigid);
+  res.notes.emplace_back(b);
+  res.panels.push_back({"v_theta(r), angle-averaged probes", "r / R", "v_theta / (Omega R)", false});
+  for (std::size_t s = 0; s < profiles.size(); ++s) {
+    std::vector<Real> x, y, ye;
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      x.push_back(rs[k] / R);
+      y.push_back(profiles[s][k] / (W * R));
+    }
+    const std::vector<Real> fine_r = linspace(0.0, R, 101);
+    std::vector<Real> xe;
+    for (Real rr : fine_r) {
+      xe.push_back(rr / R);
+      ye.push_back(series(rr, sampled_at[s]) / (W * R));
+    }
+    char lab[64];
+    std::snprintf(lab, sizeof lab, "t = %.3g R^2/nu", sampled_at[s] / tv);
+    write(o, res, "profile_" + std::to_string(s) + ".csv", x, y, std::string("SPH ") + lab, "markers", 0);
+    write(o, res, "series_" + std::to_string(s) + ".csv", xe, ye, std::string("series ") + lab, "line", 0);
+  }
+  {
+    std::vector<Real> x, y;
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      x.push_back(rs[k] / R);
+      y.push_back(final_profile[k] / (W * R));
+    }
+    write(o, res, "profile_end.csv", x, y, "SPH at the end", "markers", 0);
+    write(o, res, "rigid.csv", {0.0, 1.0}, {0.0, 1.0}, "rigid rotation", "line", 0);
+  }
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------
+// taylor-couette: v_theta = A r + B / r, torque -4 pi mu B on the inner cylinder
+// (data/reference/analytic.md section 3).
+
+CaseResult taylor_couette(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "taylor-couette";
+  res.reference = "circular Couette flow, v = A r + B/r, torque -4 pi mu B (data/reference/analytic.md section 3)";
+  const auto params = load_case("taylor-couette", {});
+  const Real R1 = params.real("annulus.inner_radius"), R2 = params.real("annulus.outer_radius");
+  const Real W1 = params.real("annulus.inner_angular_velocity");
+  const Real mu = params.real("fluid.viscosity");
+  const Real gap = R2 - R1;
+  const Real dx = spacing(o, gap / 10.0, gap / 16.0, gap / 24.0);
+  const Real A = -W1 * R1 * R1 / (R2 * R2 - R1 * R1), B = W1 * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+  const Real M = -4.0 * pi * mu * B;
+  const Real end = params.real("annulus.end_time");
+  const std::vector<Real> rs = linspace(R1, R2, 17);
+  std::vector<Real> ts, torque, final_profile;
+  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    ts.push_back(sim.time());
+    torque.push_back(sim.load_on_body(geometry::inner_body, Vec2::Zero()).torque);
+  };
+  const auto r = run_builtin("taylor-couette", {"discretisation.spacing=" + num(dx)}, end, o, on_step,
+                             [&](const Simulation<2>& sim) { final_profile = azimuthal_profile(sim, rs, 16); });
+  fill_common(res, r);
+  Real s2 = 0.0;
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    const Real e = (final_profile[k] - (A * rs[k] + B / rs[k])) / (W1 * R1);
+    s2 += e * e;
+  }
+  const Real l2 = std::sqrt(s2 / static_cast<Real>(rs.size()));
+  // The torque averaged over the last tenth of the run (it is steady there; the average
+  // takes out the step-to-step noise of the pair forces).
+  Real tq = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < ts.size(); ++k)
+    if (ts[k] >= 0.9 * end) {
+      tq += torque[k];
+      ++n;
+    }
+  tq /= std::max(n, 1);
+  res.measures.push_back({"steady v_theta(r): L2 error / (Omega1 R1), angle-averaged probes", 100.0 * l2, tol(o, 1.0, 2.0), "%"});
+  res.measures.push_back({"torque on the inner cylinder, relative error (mean of the last tenth)",
+                          100.0 * std::abs(tq - M) / std::abs(M), tol(o, 3.0, 6.0), "%"});
+  res.convergence_error = l2;
+  char b[400];
+  std::snprintf(b, sizeof b, "torque per unit depth %.5g N (exact %.5g N)", tq, M);
+  res.notes.emplace_back(b);
+  res.panels.push_back({"steady v_theta(r)", "r [m]", "v_theta / (Omega1 R1)", false});
+  res.panels.push_back({"torque on the inner cylinder", "t [s]", "torque / exact", false});
+  {
+    std::vector<Real> x, y, xe, ye;
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      x.push_back(rs[k]);
+      y.push_back(final_profile[k] / (W1 * R1));
+    }
+    for (Real rr : linspace(R1, R2, 101)) {
+      xe.push_back(rr);
+      ye.push_back((A * rr + B / rr) / (W1 * R1));
+    }
+    write(o, res, "profile.csv", x, y, "SPH, probes", "markers", 0);
+    write(o, res, "exact.csv", xe, ye, "A r + B/r", "line", 0);
+    std::vector<Real> tn;
+    for (Real v : torque) tn.push_back(v / M);
+    write(o, res, "torque.csv", ts, tn, "SPH (load_on_body)", "line", 1);
+    write(o, res, "torque_exact.csv", {0.0, end}, {1.0, 1.0}, "-4 pi mu B", "line", 1);
+  }
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------
+// cavity: lid-driven cavity against Ghia, Ghia & Shin (1982), Re = 100.
+
+CaseResult cavity(const CaseOptions& o) {
+  CaseResult res;
+  res.name = "cavity";
+  res.reference = "Ghia, Ghia & Shin (1982), J. Comput. Phys. 48, 387-411, Re = 100, Tables I and II";
+  const auto params = load_case("cavity", {});
+  const Real L = params.real("cavity.size"), U = params.real("cavity.lid_speed");
+  const Real dx = spacing(o, L / 30.0, L / 40.0, L / 60.0);
+  const auto ru = read_reference_csv(reference_dir() / "ghia1982_re100_u.csv");
+  const auto rv = read_reference_csv(reference_dir() / "ghia1982_re100_v.csv");
+  std::vector<Vec2> pu, pv;
+  std::vector<Real> gu, gv;
+  // The table's end points are the wall values themselves, not computed ones.
+  for (const auto& row : ru)
+    if (row[0] > 0.0 && row[0] < 1.0) {
+      pu.emplace_back(0.5 * L, row[0] * L);
+      gu.push_back(row[1]);
+    }
+  for (const auto& row : rv)
+    if (row[0] > 0.0 && row[0] < 1.0) {
+      pv.emplace_back(row[0] * L, 0.5 * L);
+      gv.push_back(row[1]);
+    }
+  ProbeValues su, sv, lu, lv;
+  const Real end = params.real("cavity.end_time");
+  const auto r = run_builtin("cavity", {"discretisation.spacing=" + num(dx)}, end, o, {}, [&](const Simulation<2>& sim) {
+    su = sample(sim, pu, ProbeSource::fluid_and_boundary);
+    sv = sample(sim, pv, ProbeSource::fluid_and_boundary);
+    lu = sample(sim, probe_line({0.5 * L, 0.0}, {0.5 * L, L}, 81), ProbeSource::fluid_and_boundary);
+    lv = sample(sim, probe_line({0.0, 0.5 * L}, {L, 0.5 * L}, 81), ProbeSource::fluid_and_boundary);
+  });
+  fill_common(res, r);
+  Real eu = 0.0, ev = 0.0;
+  for (std::size_t k = 0; k < gu.size(); ++k) eu = std::max(eu, std::abs(su.u[k] / U - gu[k]));
+  for (std::size_t k = 0; k < gv.size(); ++k) ev = std::max(ev, std::abs(sv.v[k] / U - gv[k]));
+  res.measures.push_back({"u on the vertical centreline: max |u - Ghia| / U", 100.0 * eu, tol(o, 3.0, 6.0), "%"});
+  res.measures.push_back({"v on the horizontal centreline: max |v - Ghia| / U", 100.0 * ev, tol(o, 3.0, 6.0), "%"});
+  res.convergence_error = std::max(eu, ev);
+  res.panels.push_back({"u(y) at x = L/2", "u / U", "y / L", false});
+  res.panels.push_back({"v(x) at y = L/2", "x / L", "v / U", false});
+  std::vector<Real> a, b, c, d;
+  for (std::size_t k = 0; k < lu.points.size(); ++k) {
+    a.push_back(lu.u[k] / U);
+    b.push_back(lu.points[k].y() / L);
+    c.push_back(lv.points[k].x() / L);
+    d.push_back(lv.v[k] / U);
+  }
+  write(o, res, "u_centreline.csv", a, b, "SPH, probes", "line", 0);
+  write(o, res, "v_centreline.csv", c, d, "SPH, probes", "line", 1);
+  std::vector<Real> yu, xv;
+  for (const auto& q : pu) yu.push_back(q.y() / L);
+  for (const auto& q : pv) xv.push_back(q.x() / L);
+  write(o, res, "ghia_u.csv", gu, yu, "Ghia et al. 1982", "markers", 0);
+  write(o, res, "ghia_v.csv", xv, gv, "Ghia et al. 1982", "markers", 1);
+  return res;
+}
+
+}  // namespace
+
+const std::vector<ValidationCase>& validation_cases() {
+  static const std::vector<ValidationCase> cases = {
+      {"hydrostatic", "a tank at rest: hydrostatic pressure, no motion, a flat surface", hydrostatic},
+      {"dam-break", "collapse of a square water column against Martin & Moyce (1952)", dam_break},
+      {"frames", "the paper's case a quarter turn in the inertial and in the turning frame", frames},
+      {"spin-up", "a filled circular container starts to turn: start-up series, then rigid rotation", spin_up},
+      {"taylor-couette", "a filled annulus, the inner cylinder turning: v = A r + B/r and the torque", taylor_couette},
+      {"cavity", "lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982)", cavity},
+  };
+  return cases;
+}
+
+}  // namespace isph::validate

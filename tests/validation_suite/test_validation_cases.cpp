@@ -1,0 +1,57 @@
+// The validation cases (isph validate) at their test resolution, label `validation`:
+// every measure within its test tolerance. The tolerances at this resolution are set
+// by each case (src/validate/cases.cpp) and printed with the measured values.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "isph/case/case.hpp"
+#include "isph/validate/validate.hpp"
+
+using namespace isph;
+using namespace isph::validate;
+
+namespace {
+
+bool closed_case(const std::string& name) { return name == "spin-up" || name == "taylor-couette" || name == "cavity"; }
+
+}  // namespace
+
+class ValidationRun : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ValidationRun, MeetsItsTolerancesAtTheTestResolution) {
+  const std::string name = GetParam();
+  // A completely filled container has no free surface, so its pressure is defined up to
+  // a constant; the pressure solve needs pressure.closed_domain for it.
+  if (closed_case(name) && case_schema().find("pressure.closed_domain") == nullptr)
+    GTEST_SKIP() << name << " needs the setting pressure.closed_domain (a closed domain's pressure level)";
+  CaseOptions o;
+  o.resolution = Resolution::test;
+  const auto r = run_validation_case(name, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_FALSE(r.measures.empty());
+  for (const auto& m : r.measures) {
+    std::printf("%s: %s = %.4g %s (tolerance %.4g) at dx = %.4g m\n", name.c_str(), m.name.c_str(), m.value,
+                m.unit.c_str(), m.tolerance, r.dx);
+    EXPECT_LE(m.value, m.tolerance) << m.name;
+  }
+  for (const auto& n : r.notes) std::printf("  %s\n", n.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ValidationRun,
+                         ::testing::Values("hydrostatic", "dam-break", "frames", "spin-up", "taylor-couette", "cavity"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string s = param_info.param;
+                           for (char& c : s)
+                             if (c == '-') c = '_';
+                           return s;
+                         });
+
+// Every validation case is also a built-in case (cases/NAME/case.toml, with its README).
+TEST(ValidationCases, EachIsABuiltInCaseWithAReadme) {
+  for (const auto& c : validation_cases()) {
+    EXPECT_NO_THROW(load_case(c.name, {})) << c.name;
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(ISPH_SOURCE_DIR) / "cases" / c.name / "README.md"))
+        << c.name;
+  }
+}
