@@ -209,11 +209,11 @@ std::string report_markdown(const Report& report, const ReportOptions& options) 
 
 Report run_report(const std::vector<std::string>& names, const std::vector<std::string>& convergence,
                   const ReportOptions& options) {
-  std::vector<std::string> todo = names;
-  if (todo.empty() && convergence.empty())
-    for (const auto& c : validation_cases()) todo.push_back(c.name);
+  std::vector<std::string> queue = names;
+  if (queue.empty() && convergence.empty())
+    for (const auto& c : validation_cases()) queue.push_back(c.name);
   // Unknown names are refused before any work.
-  for (const auto& list : {todo, convergence})
+  for (const auto& list : {queue, convergence})
     for (const auto& n : list) {
       bool known = false;
       for (const auto& c : validation_cases()) known = known || c.name == n;
@@ -221,7 +221,7 @@ Report run_report(const std::vector<std::string>& names, const std::vector<std::
     }
   io::ensure_writable_directory(options.out_dir);
   Report report;
-  for (const auto& n : todo) {
+  for (const auto& n : queue) {
     CaseOptions o;
     o.resolution = options.resolution;
     o.dir = options.out_dir / n;
