@@ -121,12 +121,18 @@ Convergence run_convergence(const std::string& name, const fs::path& dir, bool p
       std::fprintf(stderr, "isph validate: convergence %s, dx = %.4g m: error %.4g\n", name.c_str(), cv.runs.back().dx,
                    cv.runs.back().convergence_error);
   }
-  for (std::size_t k = 0; k + 1 < cv.runs.size(); ++k) {
-    const auto& a = cv.runs[k];
-    const auto& b = cv.runs[k + 1];
-    cv.orders.push_back(std::log(a.convergence_error / b.convergence_error) / std::log(a.dx / b.dx));
-  }
+  cv.orders = observed_orders(cv.runs);
   return cv;
+}
+
+std::vector<Real> observed_orders(const std::vector<CaseResult>& runs) {
+  std::vector<Real> out;
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    const auto& a = runs[k];
+    const auto& b = runs[k + 1];
+    out.push_back(std::log(a.convergence_error / b.convergence_error) / std::log(a.dx / b.dx));
+  }
+  return out;
 }
 
 namespace {
@@ -231,8 +237,12 @@ Report run_report(const std::vector<std::string>& names, const std::vector<std::
     report.cases.push_back(run_validation_case(n, o));
     const auto& c = report.cases.back();
     if (!c.series.empty()) write_plot_spec(o.dir, c);
-    if (options.progress)
-      std::fprintf(stderr, "isph validate: %s %s (%.1f s)\n", n.c_str(), c.pass() ? "passes" : "FAILS", c.wall_seconds);
+    if (options.progress) {
+      std::fprintf(stderr, "\nisph validate: %s %s (%.1f s)\n", n.c_str(), c.pass() ? "passes" : "FAILS", c.wall_seconds);
+      for (const auto& m : c.measures)
+        std::fprintf(stderr, "  %s: %.4g %s (tolerance %.4g)\n", m.name.c_str(), m.value, m.unit.c_str(), m.tolerance);
+      for (const auto& note : c.notes) std::fprintf(stderr, "  %s\n", note.c_str());
+    }
   }
   for (const auto& n : convergence) report.convergence.push_back(run_convergence(n, options.out_dir, options.progress, options.overrides));
 

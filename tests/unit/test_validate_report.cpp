@@ -46,6 +46,22 @@ TEST(ValidateReport, NanFailsAndAllPassPasses) {
   EXPECT_NE(report_markdown(rep, {}).find("all pass"), std::string::npos);
 }
 
+// Errors falling as dx^2 between spacings in the ratio sqrt 2 have order 2; as dx, order 1.
+TEST(ValidateReport, ObservedOrder) {
+  std::vector<CaseResult> runs(3);
+  const Real r = std::sqrt(2.0);
+  for (int k = 0; k < 3; ++k) {
+    runs[k].dx = 0.01 / std::pow(r, k);
+    runs[k].convergence_error = 3.0 * runs[k].dx * runs[k].dx;
+  }
+  auto o = observed_orders(runs);
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_NEAR(o[0], 2.0, 1e-12);
+  EXPECT_NEAR(o[1], 2.0, 1e-12);
+  runs[2].convergence_error = runs[1].convergence_error / r;
+  EXPECT_NEAR(observed_orders(runs)[1], 1.0, 1e-12);
+}
+
 TEST(ValidateReport, UnknownCaseIsRefusedWithTheKnownNames) {
   try {
     run_validation_case("no-such-case", {});

@@ -96,6 +96,9 @@ struct Convergence {
   std::vector<CaseResult> runs;
   std::vector<Real> orders;
 };
+/// The observed orders between consecutive runs: log(e_k / e_{k+1}) / log(dx_k / dx_{k+1}).
+std::vector<Real> observed_orders(const std::vector<CaseResult>& runs);
+
 Convergence run_convergence(const std::string& name, const std::filesystem::path& dir, bool progress,
                             const std::vector<std::string>& overrides = {});
 
