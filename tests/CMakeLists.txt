@@ -43,3 +43,9 @@ add_executable(isph_validation_tests ${ISPH_VALIDATION_TESTS})
 target_link_libraries(isph_validation_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
 target_compile_definitions(isph_validation_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+
+# isph validate refuses an unknown case name with exit code 2 before running anything.
+add_test(NAME cli.validate_unknown_case COMMAND bash -c
+  "\"$0\" validate no-such-case --out \"$1\" 2> \"$1.err\"; rc=$?; grep -q 'known: hydrostatic' \"$1.err\" && test $rc -eq 2"
+  $<TARGET_FILE:isph_cli> ${CMAKE_CURRENT_BINARY_DIR}/validate_unknown)
+set_tests_properties(cli.validate_unknown_case PROPERTIES LABELS cli)

@@ -1,5 +1,6 @@
 #include "isph/validate/validate.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -90,12 +91,14 @@ CaseResult run_validation_case(const std::string& name, const CaseOptions& optio
   for (const auto& c : validation_cases()) {
     if (c.name != name) continue;
     if (!options.dir.empty()) fs::create_directories(options.dir);
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       return c.run(options);
     } catch (const DivergenceError& e) {
       CaseResult r;
       r.name = name;
       r.error = e.what();
+      r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return r;
     }
   }
@@ -239,6 +242,7 @@ Report run_report(const std::vector<std::string>& names, const std::vector<std::
     if (!c.series.empty()) write_plot_spec(o.dir, c);
     if (options.progress) {
       std::fprintf(stderr, "\nisph validate: %s %s (%.1f s)\n", n.c_str(), c.pass() ? "passes" : "FAILS", c.wall_seconds);
+      if (!c.error.empty()) std::fprintf(stderr, "  the run failed: %s\n", c.error.c_str());
       for (const auto& m : c.measures)
         std::fprintf(stderr, "  %s: %.4g %s (tolerance %.4g)\n", m.name.c_str(), m.value, m.unit.c_str(), m.tolerance);
       for (const auto& note : c.notes) std::fprintf(stderr, "  %s\n", note.c_str());
