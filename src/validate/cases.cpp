@@ -316,7 +316,8 @@ CaseResult frames(const CaseOptions& o) {
   res.name = "frames";
   res.reference = "frame invariance: the same flow seen from the inertial and from the turning frame";
   const Real dx = spacing(o, 0.0025, 0.002, 0.001);
-  const Real quarter = 0.5 * pi / 1.5;
+  // The case's own end: a quarter turn (revolving_tank.turns = 0.25).
+  const Real quarter = build_case(load_case("frames", {"discretisation.spacing=" + num(dx)})).end_time;
   struct Track {
     std::vector<Real> t, cx, cy, hs;
     std::vector<Real> x, y;  // particles at the end, inertial frame
