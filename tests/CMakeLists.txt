@@ -43,3 +43,17 @@ target_link_libraries(isph_paper_tests PRIVATE isph::isph GTest::gtest_main isph
 target_compile_definitions(isph_paper_tests PRIVATE ISPH_PAPER_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_coarse")
 add_test(NAME paper.coarse COMMAND isph_paper_tests)
 set_tests_properties(paper.coarse PROPERTIES LABELS paper TIMEOUT 900)
+
+# Validation: every isph validate case at its test resolution against its reference
+# (label `validation`; the whole label stays under 10 minutes on 2 cores).
+file(GLOB ISPH_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation_suite/*.cpp)
+add_executable(isph_validation_tests ${ISPH_VALIDATION_TESTS})
+target_link_libraries(isph_validation_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+target_compile_definitions(isph_validation_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(isph_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+
+# isph validate refuses an unknown case name with exit code 2 before running anything.
+add_test(NAME cli.validate_unknown_case COMMAND bash -c
+  "\"$0\" validate no-such-case --out \"$1\" 2> \"$1.err\"; rc=$?; grep -q 'known: hydrostatic' \"$1.err\" && test $rc -eq 2"
+  $<TARGET_FILE:isph_cli> ${CMAKE_CURRENT_BINARY_DIR}/validate_unknown)
+set_tests_properties(cli.validate_unknown_case PROPERTIES LABELS cli)
