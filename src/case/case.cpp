@@ -169,6 +169,12 @@ io::Schema make_schema() {
   s.add(flag("shifting.enabled", false,
              "particle shifting (Lind et al. 2012); not part of the paper's scheme (docs/numerics.md)"));
   s.add(real("shifting.coefficient", "2.0", "A in the shifting diffusion D = A h |v| dt", 0.0, 10.0));
+  s.add(word("boundary.viscous_wall", "wall-velocity", {"wall-velocity", "extrapolated"},
+             "the velocity boundary particles show the viscous term (Eq. 12): their wall's own (the paper's), or "
+             "the fluid's extrapolated through the wall line (Morris, Fox & Zhu 1997), a sharper no-slip wall"));
+  s.add(real("boundary.viscous_wall_beta_max", "1.5",
+             "extrapolated walls (boundary.viscous_wall): the largest factor beta = 1 + d_boundary / d_fluid", 1.0,
+             10.0));
   s.add(real("boundary.wall_clearance", "0.25",
              "safeguard: closest approach of a fluid particle to a wall line, in spacings; 0 = off (docs/numerics.md)",
              0.0, 0.5));
@@ -263,6 +269,9 @@ CaseSetup build_case(const io::Parameters& p) {
   s.surface_gradient_correction = p.boolean("pressure.surface_gradient_correction");
   s.surface_correction_min_det = p.real("pressure.surface_correction_min_det");
   s.wall_clearance = p.real("boundary.wall_clearance");
+  s.viscous_wall = p.string("boundary.viscous_wall") == "extrapolated" ? ViscousWall::extrapolated
+                                                                       : ViscousWall::wall_velocity;
+  s.viscous_wall_beta_max = p.real("boundary.viscous_wall_beta_max");
   s.shifting = p.boolean("shifting.enabled");
   s.shifting_coefficient = p.real("shifting.coefficient");
   s.operator_density =

@@ -9,10 +9,12 @@ bool AnnularSector::contains(const Vec2& p) const {
   const Vec2 r = p - centre;
   const Real rn = r.norm();
   if (rn < r_in || rn > r_out) return false;
-  // Angle measured from the sector's mid-line, so that the test is valid for any theta1.
+  // The angle from the sector's mid-line is at most half the opening: valid for any
+  // theta1, and without an atan2 (the runner asks this of every particle every step).
+  const Real half = 0.5 * (theta2 - theta1);
+  if (half >= pi) return true;
   const Real mid = 0.5 * (theta1 + theta2);
-  const Real a = std::atan2(cross2(Vec2(std::cos(mid), std::sin(mid)), r), r.dot(Vec2(std::cos(mid), std::sin(mid))));
-  return std::abs(a) <= 0.5 * (theta2 - theta1);
+  return r.dot(Vec2(std::cos(mid), std::sin(mid))) >= rn * std::cos(half) - 1e-12 * rn;
 }
 
 Real sector_fill_level(const AnnularSector& s, Real fill) {

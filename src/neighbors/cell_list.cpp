@@ -79,9 +79,10 @@ template <class F>
 void CellList<D>::for_each_candidate(const Vec<D>& p, F&& f) const {
   // The stencil's cell index along axis d for offset o, or -1 outside a non-periodic grid.
   auto at = [&](int d, std::int64_t k, std::int64_t o) -> std::int64_t {
-    std::int64_t c = k + o;
-    if (periodic_.axis[d]) return (c + dims_[d]) % dims_[d];
-    return c < 0 || c >= dims_[d] ? -1 : c;
+    const std::int64_t c = k + o;
+    if (c >= 0 && c < dims_[d]) return c;
+    if (!periodic_.axis[d]) return -1;
+    return c < 0 ? c + dims_[d] : c - dims_[d];
   };
   Eigen::Matrix<std::int64_t, D, 1> k;
   for (int d = 0; d < D; ++d) k[d] = cell_index(p, d);
@@ -119,6 +120,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
                             const std::vector<std::uint8_t>* full) const {
   const auto n = static_cast<std::int64_t>(x.size());
   const Real r2 = radius_ * radius_;
+  const bool wrap = periodic_.any();
   out.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   // One pass: each thread takes a contiguous block of particles (static schedule, in
   // thread order) and appends their neighbours to its own buffer; the buffers are then
@@ -135,9 +137,15 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       const auto before = buf.size();
       const Vec<D>& xi = x[i];
       const bool all = full == nullptr || (*full)[i];
-      for_each_candidate(xi, [&](std::int32_t j) {
-        if (j != i && (all || (*full)[j]) && periodic_.nearest(xi - x[j]).squaredNorm() < r2) buf.push_back(j);
-      });
+      if (wrap) {
+        for_each_candidate(xi, [&](std::int32_t j) {
+          if (j != i && (all || (*full)[j]) && periodic_.nearest(xi - x[j]).squaredNorm() < r2) buf.push_back(j);
+        });
+      } else {
+        for_each_candidate(xi, [&](std::int32_t j) {
+          if (j != i && (all || (*full)[j]) && (xi - x[j]).squaredNorm() < r2) buf.push_back(j);
+        });
+      }
       out.offsets[i + 1] = static_cast<std::int64_t>(buf.size() - before);
     }
   }

@@ -260,7 +260,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     save_state();
   };
   Real first_dt = 0.0;
-  constexpr Real collapse_factor = 1e-3;
+  constexpr Real collapse_factor = 1e-6;  // an impulsive start may cut the step by 1e-3 for a while
   while (sim.time() < end - eps) {
     Real target = std::min(end, next_frame);
     if (next_picture < c.output.picture_times.size()) target = std::min(target, c.output.picture_times[next_picture]);
@@ -323,12 +323,21 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     // Every fluid particle must stay inside its container.
     const auto& p = sim.particles();
     const Real tol = 0.5 * c.scheme.dx;
+    // The container's frame at this time, with one cos and sin for all particles.
+    const auto& motion = c.scene.container.motion;
+    const Real back = motion.kind == MotionLaw::Kind::fixed ? 0.0 : -motion.angle(sim.time());
+    const Real cb = std::cos(back), sb = std::sin(back);
+    auto to_box = [&](const Vec2& x) {
+      const Vec2 rel = x - motion.centre;
+      return Vec2(motion.centre + Vec2(cb * rel.x() - sb * rel.y(), sb * rel.x() + cb * rel.y()));
+    };
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != Kind::fluid) continue;
       // Half a spacing of slack across a wall line before a particle counts as lost.
-      bool far_out = !c.scene.container.contains(p.x[i], sim.time());
+      const Vec2 y = to_box(p.x[i]);
+      bool far_out = !c.scene.container.contains_local(y);
       for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
-        if (far_out && c.scene.container.contains(p.x[i] + d, sim.time())) far_out = false;
+        if (far_out && c.scene.container.contains_local(to_box(p.x[i] + d))) far_out = false;
       if (far_out) {
         std::ostringstream msg;
         msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()

@@ -26,8 +26,12 @@ void ImplicitViscosity<D>::assemble(const K& kernel, Real mu, Real dt, const std
 template <int D>
 void ImplicitViscosity<D>::assemble(const PairCache<D>& pc, Real mu, Real dt, const std::vector<Vec<D>>& v,
                                     const std::vector<Real>& m, const std::vector<Real>& rho,
-                                    const NeighborList& nl, const std::vector<std::uint8_t>& fluid) {
-  assemble_rows([&](std::int64_t q, std::size_t, std::size_t) { return pc.f[q]; }, mu, dt, v, m, rho, nl, fluid);
+                                    const NeighborList& nl, const std::vector<std::uint8_t>& fluid,
+                                    const std::vector<Real>* beta) {
+  // beta differs from 1 only on fluid-boundary pairs, which go to the right-hand side
+  // and the diagonal: the matrix stays symmetric.
+  assemble_rows([&](std::int64_t q, std::size_t, std::size_t) { return beta ? pc.f[q] * (*beta)[q] : pc.f[q]; }, mu,
+                dt, v, m, rho, nl, fluid);
 }
 
 template <int D>

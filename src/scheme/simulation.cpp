@@ -153,6 +153,26 @@ void Simulation<D>::update_neighbors() {
   cells_.neighbors(p_.x, nl_, &is_fluid_);
   // The kernel of every pair once; the stages up to the correction read it.
   std::visit([&](const auto& k) { compute_pairs<D>(k, p_.x, nl_, s_.periodic, pc_); }, kernel_);
+  if (s_.viscous_wall == ViscousWall::extrapolated) {
+    beta_.resize(nl_.pairs());
+    const auto n = static_cast<std::int64_t>(p_.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+      for (auto e = nl_.begin(i); e < nl_.end(i); ++e) beta_[e] = wall_beta(i, nl_.indices[e]);
+  }
+}
+
+template <int D>
+Real Simulation<D>::wall_beta(std::size_t i, std::size_t j) const {
+  if (s_.viscous_wall != ViscousWall::extrapolated || !is_fluid_[i] || is_fluid_[j]) return 1.0;
+  // Morris, Fox & Zhu (1997): the boundary particle's velocity is the fluid's extrapolated
+  // through the wall line, v_j = v_w - (d_j / d_i)(v_i - v_w), so v_i - v_j = beta (v_i - v_w).
+  const std::size_t w = p_.kind[j] == Kind::dummy ? static_cast<std::size_t>(p_.mirror[j]) : j;
+  const Vec<D>& nw = p_.n[w];  // outward, away from the fluid
+  const Real dj = std::max<Real>(0.0, s_.periodic.nearest(p_.x[j] - p_.x[w]).dot(nw));
+  const Real di = s_.periodic.nearest(p_.x[w] - p_.x[i]).dot(nw);
+  if (!(di > 0.0)) return s_.viscous_wall_beta_max;
+  return std::min(s_.viscous_wall_beta_max, 1.0 + dj / di);
 }
 
 template <int D>
@@ -192,7 +212,8 @@ void Simulation<D>::predict(Real dt) {
     // added after the implicit viscous sub-step, not diffused by it, or the part of it
     // that the pressure balances leaks into the no-slip walls (docs/numerics.md).
     std::copy(p_.v.begin(), p_.v.end(), v_star_.begin());
-    viscous_.assemble(pc_, s_.mu, dt, p_.v, p_.m, rho_op_, nl_, is_fluid_);
+    viscous_.assemble(pc_, s_.mu, dt, p_.v, p_.m, rho_op_, nl_, is_fluid_,
+                      s_.viscous_wall == ViscousWall::extrapolated ? &beta_ : nullptr);
     const auto res = viscous_.solve(p_.v, v_star_, s_.viscous_solver);
     report_.viscous_iterations = res.iterations;
     report_.viscous_residual = res.residual;
@@ -202,7 +223,8 @@ void Simulation<D>::predict(Real dt) {
       if (is_fluid_[i]) v_star_[i] += dt * acc_[i];
     return;
   }
-  ops::viscous_acceleration<D>(pc_, s_.mu, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_);
+  ops::viscous_acceleration<D>(pc_, s_.mu, p_.v, p_.m, rho_op_, nl_, is_fluid_, acc_,
+                               s_.viscous_wall == ViscousWall::extrapolated ? &beta_ : nullptr);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) v_star_[i] = is_fluid_[i] ? Vec<D>(p_.v[i] + dt * acc_[i]) : p_.v[i];
 }
@@ -598,7 +620,8 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
             // particle j; the body feels the opposite.
             const Vec<D> on_i_pressure =
                 -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
-            const Vec<D> on_i_visc = p_.m[i] * p_.m[j] * 2.0 * s_.mu * rij.dot(g) / (rho_op_[i] * rho_op_[j] * (r * r + eta2)) *
+            const Vec<D> on_i_visc = wall_beta(i, j) * p_.m[i] * p_.m[j] * 2.0 * s_.mu * rij.dot(g) /
+                                     (rho_op_[i] * rho_op_[j] * (r * r + eta2)) *
                                      (p_.v[i] - p_.v[j]);
             const Vec<D> on_body = -(on_i_pressure + on_i_visc);
             f[i] += on_body;

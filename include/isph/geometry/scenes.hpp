@@ -22,6 +22,8 @@ struct Container {
 
   /// True if x (at time t) lies inside the container's walls (on a wall line counts as inside).
   [[nodiscard]] bool contains(const Vec2& x, Real t) const;
+  /// The same for a point y already in the container's own frame.
+  [[nodiscard]] bool contains_local(const Vec2& y) const;
   /// Maps x at time t into the container's own frame (its position at t = 0).
   [[nodiscard]] Vec2 to_container_frame(const Vec2& x, Real t) const;
 };

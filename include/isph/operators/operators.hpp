@@ -182,10 +182,12 @@ void velocity_divergence(const PairCache<D>& pc, const std::vector<Vec<D>>& v, c
 }
 
 /// Eq. 12 (Morris 1997) from the cache; accumulates into acc for the rows with want[i].
+/// With `beta`, pair k's velocity difference is scaled by beta[k] (an extrapolated
+/// no-slip wall, Morris, Fox & Zhu 1997).
 template <int D>
 void viscous_acceleration(const PairCache<D>& pc, Real mu, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
                           const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& want,
-                          std::vector<Vec<D>>& acc) {
+                          std::vector<Vec<D>>& acc, const std::vector<Real>* beta = nullptr) {
   const auto n = static_cast<std::int64_t>(nl.particles());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -193,7 +195,8 @@ void viscous_acceleration(const PairCache<D>& pc, Real mu, const std::vector<Vec
     Vec<D> s = Vec<D>::Zero();
     for (auto k = nl.begin(i); k < nl.end(i); ++k) {
       const auto j = nl.indices[k];
-      s += (m[j] * 2.0 * mu * pc.f[k] / (rho[i] * rho[j])) * (v[i] - v[j]);
+      const Real b = beta ? (*beta)[k] : 1.0;
+      s += (b * m[j] * 2.0 * mu * pc.f[k] / (rho[i] * rho[j])) * (v[i] - v[j]);
     }
     acc[i] += s;
   }

@@ -43,8 +43,10 @@ class ImplicitViscosity {
                 const std::vector<Real>& m, const std::vector<Real>& rho, const NeighborList& nl,
                 const std::vector<std::uint8_t>& fluid);
   /// The same from a step's pair cache (what the time step uses; periodic-aware).
+  /// With `beta`, a boundary pair's coefficient is scaled by beta[k] (an extrapolated no-slip wall).
   void assemble(const PairCache<D>& pc, Real mu, Real dt, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
-                const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& fluid);
+                const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& fluid,
+                const std::vector<Real>* beta = nullptr);
 
   /// Solves the assembled system, one component after the other, for v* at the fluid
   /// particles, given rhs[i] = v^n_i + dt F_i. On entry v holds the warm start at the

@@ -29,6 +29,13 @@ enum class ClosedDomain { mean, pin };
 /// first lets an interior mode grow (docs/numerics.md); the glycerol of the paper damps it.
 enum class PositionUpdate { trapezoidal, euler };
 
+/// The velocity a boundary particle shows the viscous term (Eq. 12): its wall's own
+/// velocity (the paper's dummy particles), or the fluid's velocity extrapolated through
+/// the wall line so that it vanishes, relative to the wall, on the line itself (Morris,
+/// Fox & Zhu 1997): v_i - v_j = beta (v_i - v_wall), beta = min(beta_max, 1 + d_j / d_i),
+/// with d_i and d_j the distances of the fluid and the boundary particle from the wall line.
+enum class ViscousWall { wall_velocity, extrapolated };
+
 /// The viscous term of the prediction (Eq. 4, 12): the paper's explicit step, or the
 /// implicit (backward Euler) step of scheme/implicit_viscosity.hpp, which has no viscous
 /// time-step limit.
@@ -61,6 +68,8 @@ struct SchemeSettings {
   Real shifting_coefficient = 2.0;  ///< A in D = A h |v| dt
   /// Closest approach of a fluid particle to a wall line, in dx (0: no safeguard).
   Real wall_clearance = 0.25;
+  ViscousWall viscous_wall = ViscousWall::wall_velocity;
+  Real viscous_wall_beta_max = 1.5;  ///< Morris, Fox & Zhu (1997)
   /// Renormalise the pressure gradient on free-surface particles (see correct()).
   bool surface_gradient_correction = true;
   /// The correction is skipped where det M is below this (too few neighbours to trust M).

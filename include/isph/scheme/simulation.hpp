@@ -111,6 +111,9 @@ class Simulation {
  private:
   template <class K>
   void shift_with(const K& k, Real dt);
+  /// The factor beta of an extrapolated no-slip wall (settings.viscous_wall) for fluid
+  /// particle i and boundary particle j; 1 for two fluid particles or with wall_velocity.
+  [[nodiscard]] Real wall_beta(std::size_t i, std::size_t j) const;
   /// Makes the pressure system of a domain without free surface solvable (settings.closed_domain).
   void fix_closed_domain();
 
@@ -121,6 +124,7 @@ class Simulation {
   CellList<D> cells_;
   NeighborList nl_;
   PairCache<D> pc_;  ///< kernel values of the pairs of nl_, at the positions of update_neighbors()
+  std::vector<Real> beta_;  ///< wall_beta of every pair of nl_ (extrapolated walls only)
   Real t_ = 0.0;
   std::int64_t step_ = 0;
 
