@@ -102,6 +102,10 @@ class Simulation {
   };
   [[nodiscard]] Load load_on_body(int body, const Vec<D>& centre) const;
 
+  /// The factor beta of an extrapolated no-slip wall (settings.viscous_wall) for fluid
+  /// particle i and boundary particle j; 1 for two fluid particles or with wall_velocity.
+  [[nodiscard]] Real wall_beta(std::size_t i, std::size_t j) const;
+
   /// Restores time and step counters (restart).
   void set_clock(Real t, std::int64_t step) {
     t_ = t;
@@ -111,9 +115,6 @@ class Simulation {
  private:
   template <class K>
   void shift_with(const K& k, Real dt);
-  /// The factor beta of an extrapolated no-slip wall (settings.viscous_wall) for fluid
-  /// particle i and boundary particle j; 1 for two fluid particles or with wall_velocity.
-  [[nodiscard]] Real wall_beta(std::size_t i, std::size_t j) const;
   /// Makes the pressure system of a domain without free surface solvable (settings.closed_domain).
   void fix_closed_domain();
 
