@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <utility>
 
 #include "isph/core/error.hpp"
 #include "isph/io/builtin_cases.hpp"
@@ -65,12 +66,14 @@ ParamSpec integer(std::string key, long long def, std::string doc, double min, d
 io::Schema make_schema() {
   const std::string rt = "case.geometry=revolving-tank", rect = "case.geometry=rectangular-tank";
   const std::string circ = "case.geometry=circular-container", ann = "case.geometry=annulus", cav = "case.geometry=cavity";
+  const std::string box = "case.geometry=periodic-box";
   io::Schema s;
   s.add(word("case.name", "revolving-tank", {}, "name of the case; the default output directory is out/<name>"));
   s.add(word("case.geometry", "revolving-tank", {"revolving-tank", "rectangular-tank", "circular-container", "annulus",
-                                                 "cavity"},
+                                                 "cavity", "periodic-box"},
              "the geometry: the paper's turning tank, an open rectangular tank, a filled circular container that "
-             "starts to turn, a filled annulus with a turning inner cylinder, or a lid-driven square cavity"));
+             "starts to turn, a filled annulus with a turning inner cylinder, a lid-driven square cavity, or a "
+             "box of fluid periodic along both axes (no walls)"));
 
   s.add(real("fluid.density", "1260.0", "reference density rho0 [kg/m^3] (glycerol)", 0.0, {}, true));
   s.add(real("fluid.viscosity", "0.974",
@@ -136,6 +139,18 @@ io::Schema make_schema() {
              "Reynolds number U L / nu; sets the viscosity mu = rho0 U L / Re (fluid.viscosity is not used)", 0.0, 1e4,
              true, false, cav));
   s.add(real("cavity.end_time", "100.0", "simulated time [s]", 0.0, {}, true, false, cav));
+
+  s.add(real("periodic_box.width", "0.1", "period W along x [m] (a whole number of spacings)", 0.0, {}, true, false,
+             box));
+  s.add(real("periodic_box.height", "0.1", "period H along y [m] (a whole number of spacings)", 0.0, {}, true, false,
+             box));
+  s.add(word("periodic_box.initial", "taylor-green", {"taylor-green", "rest"},
+             "initial velocity: the Taylor-Green vortex u = U sin(kx) cos(ky), v = -U cos(kx) sin(ky), k = 2 pi / W "
+             "(a square box), or rest",
+             box));
+  s.add(real("periodic_box.velocity", "0.01", "velocity amplitude U of the initial vortex [m/s]", 0.0, {}, false,
+             false, box));
+  s.add(real("periodic_box.end_time", "1.0", "simulated time [s]", 0.0, {}, true, false, box));
 
   s.add(real("discretisation.spacing", "0.001", "particle spacing dx [m] (the paper's 0.02 x tank depth)", 0.0, {},
              true));
@@ -403,6 +418,33 @@ CaseSetup build_case(const io::Parameters& p) {
     check_count(g.size * g.size, "cavity");
     c.scene = geometry::cavity(g);
     c.end_time = p.real("cavity.end_time");
+  } else if (c.geometry == "periodic-box") {
+    geometry::PeriodicBoxSpec g;
+    g.width = p.real("periodic_box.width");
+    g.height = p.real("periodic_box.height");
+    g.initial = p.string("periodic_box.initial") == "rest" ? geometry::PeriodicBoxSpec::Initial::rest
+                                                           : geometry::PeriodicBoxSpec::Initial::taylor_green;
+    g.velocity = p.real("periodic_box.velocity");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    // The lattice must close on itself across each period, or the particles at the seam
+    // would sit closer or further apart than dx.
+    for (const auto& [key, len] : {std::pair<const char*, Real>{"periodic_box.width", g.width},
+                                   std::pair<const char*, Real>{"periodic_box.height", g.height}}) {
+      const Real n = len / s.dx;
+      if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 8.0)
+        throw InputError(where(key) + " = " + std::to_string(len) + " must be a whole number (at least 8) of "
+                         "discretisation.spacing = " + std::to_string(s.dx));
+    }
+    if (g.initial == geometry::PeriodicBoxSpec::Initial::taylor_green && std::abs(g.width - g.height) > 1e-9 * g.width)
+      throw InputError(where("periodic_box.initial") + " = \"taylor-green\" needs a square box: periodic_box.width = " +
+                       std::to_string(g.width) + " and periodic_box.height = " + std::to_string(g.height) + " differ");
+    check_count(g.width * g.height, "box");
+    c.scene = geometry::periodic_box(g);
+    s.periodic.axis = {true, true};
+    s.periodic.lo = Vec2::Zero();
+    s.periodic.hi = Vec2(g.width, g.height);
+    c.end_time = p.real("periodic_box.end_time");
   } else {
     geometry::RectangularTankSpec g;
     g.width = p.real("rectangular_tank.width");

@@ -220,4 +220,30 @@ Scene cavity(const CavitySpec& s) {
   return scene;
 }
 
+Scene periodic_box(const PeriodicBoxSpec& s) {
+  if (!(s.width > 4.0 * s.dx && s.height > 4.0 * s.dx))
+    throw std::invalid_argument("periodic_box: the box must hold 4 spacings along each side");
+  if (s.initial == PeriodicBoxSpec::Initial::taylor_green && std::abs(s.width - s.height) > 1e-9 * s.width)
+    throw std::invalid_argument("periodic_box: the Taylor-Green vortex needs a square box");
+  Scene scene;
+  const Real k = 2.0 * pi / s.width;
+  for (const auto& f : lattice_fill(Vec2::Zero(), s.width, s.height, s.dx)) {
+    Vec2 v = Vec2::Zero();
+    if (s.initial == PeriodicBoxSpec::Initial::taylor_green)
+      v = s.velocity * Vec2(std::sin(k * f.x.x()) * std::cos(k * f.x.y()), -std::cos(k * f.x.x()) * std::sin(k * f.x.y()));
+    scene.particles.add(f.x, v, s.rho0 * f.volume, s.rho0, Kind::fluid);
+  }
+  // The container is the period itself: positions are wrapped into [0, W) x [0, H).
+  scene.container.kind = Container::Kind::box;
+  scene.container.lo = {0.0, 0.0};
+  scene.container.hi = {s.width, s.height};
+  Outline period;
+  period.points = {{0.0, 0.0}, {s.width, 0.0}, {s.width, s.height}, {0.0, s.height}};
+  period.closed = true;
+  scene.outlines = {period};
+  const Real m = s.dx;
+  scene.view = {-m, s.width + m, -m, s.height + m};
+  return scene;
+}
+
 }  // namespace isph::geometry

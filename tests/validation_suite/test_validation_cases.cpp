@@ -42,7 +42,8 @@ TEST_P(ValidationRun, MeetsItsTolerancesAtTheTestResolution) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, ValidationRun,
-                         ::testing::Values("hydrostatic", "dam-break", "frames", "spin-up", "taylor-couette", "cavity"),
+                         ::testing::Values("hydrostatic", "dam-break", "frames", "spin-up", "taylor-couette", "cavity",
+                                           "taylor-green"),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                            std::string s = param_info.param;
                            for (char& c : s)

@@ -114,6 +114,21 @@ struct CavitySpec {
 Scene cavity(const CavitySpec& spec);
 inline constexpr int lid_body = 1;
 
+/// A box [0, W) x [0, H) filled with fluid on a lattice, periodic along both axes (the
+/// case sets SchemeSettings::periodic): no walls, no bodies. The initial velocity is
+/// rest, or the Taylor-Green vortex u = U sin(kx) cos(ky), v = -U cos(kx) sin(ky) with
+/// k = 2 pi / W (a square box), an exact decaying solution of the Navier-Stokes equations.
+struct PeriodicBoxSpec {
+  enum class Initial { rest, taylor_green };
+  Real width = 0.1, height = 0.1;
+  Initial initial = Initial::taylor_green;
+  Real velocity = 0.01;  ///< U
+  Real rho0 = 1000.0;
+  Real dx = 0.0025;
+};
+
+Scene periodic_box(const PeriodicBoxSpec& spec);
+
 /// Body index of the tank and the barrel in revolving_tank().
 inline constexpr int tank_body = 0;
 inline constexpr int barrel_body = 1;

@@ -81,8 +81,7 @@ struct ValidationCase {
   std::function<CaseResult(const CaseOptions&)> run;
 };
 
-/// Every validation case, in report order. Cases that need engine pieces that are not
-/// there yet (periodic boundaries) are simply not listed.
+/// Every validation case, in report order.
 const std::vector<ValidationCase>& validation_cases();
 
 /// Runs one case by name (throws InputError for an unknown name). A run that throws
