@@ -81,6 +81,9 @@ void write_picture(const std::filesystem::path& file, const Simulation<2>& sim, 
   // A fixed colour range for a turning tank (0 to twice the wall speed at the barrel), so
   // that the pictures of a run, and of runs at other speeds, compare at a glance.
   if (c.turn.kind == MotionLaw::Kind::rotation) spec.vmax = 2.0 * std::abs(c.turn.omega) * c.scene.view[1];
+  // A periodic box has no wall speed to scale by and its flow decays (Taylor-Green: a
+  // few cm/s, well below the default 1 m/s): the range is taken from the picture's speeds.
+  else if (c.scheme.periodic.any()) spec.vmax = spec.vmin;
   spec.particle_radius = 0.5 * c.scheme.dx;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] == Kind::wall) continue;  // the outlines draw the wall lines
