@@ -66,14 +66,14 @@ ParamSpec integer(std::string key, long long def, std::string doc, double min, d
 io::Schema make_schema() {
   const std::string rt = "case.geometry=revolving-tank", rect = "case.geometry=rectangular-tank";
   const std::string circ = "case.geometry=circular-container", ann = "case.geometry=annulus", cav = "case.geometry=cavity";
-  const std::string box = "case.geometry=periodic-box";
+  const std::string box = "case.geometry=periodic-box", chan = "case.geometry=periodic-channel";
   io::Schema s;
   s.add(word("case.name", "revolving-tank", {}, "name of the case; the default output directory is out/<name>"));
   s.add(word("case.geometry", "revolving-tank", {"revolving-tank", "rectangular-tank", "circular-container", "annulus",
-                                                 "cavity", "periodic-box"},
+                                                 "cavity", "periodic-box", "periodic-channel"},
              "the geometry: the paper's turning tank, an open rectangular tank, a filled circular container that "
-             "starts to turn, a filled annulus with a turning inner cylinder, a lid-driven square cavity, or a "
-             "box of fluid periodic along both axes (no walls)"));
+             "starts to turn, a filled annulus with a turning inner cylinder, a lid-driven square cavity, a box of "
+             "fluid periodic along both axes (no walls), or a channel between two walls, periodic along it"));
 
   s.add(real("fluid.density", "1260.0", "reference density rho0 [kg/m^3] (glycerol)", 0.0, {}, true));
   s.add(real("fluid.viscosity", "0.974",
@@ -139,6 +139,14 @@ io::Schema make_schema() {
              "Reynolds number U L / nu; sets the viscosity mu = rho0 U L / Re (fluid.viscosity is not used)", 0.0, 1e4,
              true, false, cav));
   s.add(real("cavity.end_time", "100.0", "simulated time [s]", 0.0, {}, true, false, cav));
+  s.add(real("periodic_channel.length", "0.0005", "period along the channel (x) [m], a whole number of spacings",
+             0.0, {}, true, false, chan));
+  s.add(real("periodic_channel.height", "0.001", "distance between the walls [m], a whole number of spacings", 0.0,
+             {}, true, false, chan));
+  s.add(real("periodic_channel.top_velocity", "0.0",
+             "speed of the upper wall along x from t = 0 [m/s] (plane Couette); 0 = at rest", {}, {}, false, false,
+             chan));
+  s.add(real("periodic_channel.end_time", "0.5", "simulated time [s]", 0.0, {}, true, false, chan));
 
   s.add(real("periodic_box.width", "0.1", "period W along x [m] (a whole number of spacings)", 0.0, {}, true, false,
              box));
@@ -454,6 +462,35 @@ CaseSetup build_case(const io::Parameters& p) {
     s.periodic.lo = Vec2::Zero();
     s.periodic.hi = Vec2(g.width, g.height);
     c.end_time = p.real("periodic_box.end_time");
+  } else if (c.geometry == "periodic-channel") {
+    geometry::PeriodicChannelSpec g;
+    g.length = p.real("periodic_channel.length");
+    g.height = p.real("periodic_channel.height");
+    g.top_velocity = p.real("periodic_channel.top_velocity");
+    g.rho0 = s.rho0;
+    g.dx = s.dx;
+    g.dummy_layers = layers;
+    auto whole = [&](const char* key, Real v) {
+      const Real n = std::round(v / s.dx);
+      if (n < 1.0 || std::abs(n * s.dx - v) > 1e-9 * v)
+        throw InputError(where(key) + " = " + std::to_string(v) + " must be a whole number of spacings (" +
+                         where("discretisation.spacing") + " = " + std::to_string(s.dx) + ")");
+    };
+    whole("periodic_channel.length", g.length);
+    whole("periodic_channel.height", g.height);
+    if (g.length < 3.0 * 2.0 * s.h())
+      throw InputError(where("periodic_channel.length") + " = " + std::to_string(g.length) +
+                       " is too short: a period must hold three kernel supports (>= " +
+                       std::to_string(6.0 * s.h()) + " m at this spacing)");
+    if (g.height < 8.0 * s.dx)
+      throw InputError(where("periodic_channel.height") + " = " + std::to_string(g.height) +
+                       " is too low: at least 8 particles must fit between the walls");
+    check_count(g.length * g.height, "periodic channel");
+    c.scene = geometry::periodic_channel(g);
+    s.periodic.axis = {true, false};
+    s.periodic.lo = Vec2::Zero();
+    s.periodic.hi = Vec2(g.length, g.height);
+    c.end_time = p.real("periodic_channel.end_time");
   } else {
     geometry::RectangularTankSpec g;
     g.width = p.real("rectangular_tank.width");

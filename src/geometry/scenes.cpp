@@ -247,4 +247,45 @@ Scene periodic_box(const PeriodicBoxSpec& s) {
   return scene;
 }
 
+Scene periodic_channel(const PeriodicChannelSpec& s) {
+  const auto nx = static_cast<int>(std::lround(s.length / s.dx));
+  const auto ny = static_cast<int>(std::lround(s.height / s.dx));
+  if (nx < 1 || ny < 1 || std::abs(nx * s.dx - s.length) > 1e-9 * s.length ||
+      std::abs(ny * s.dx - s.height) > 1e-9 * s.height)
+    throw std::invalid_argument("periodic_channel: length and height must be whole multiples of the spacing");
+  Scene scene;
+  VelocityLaw slide;
+  slide.kind = VelocityLaw::Kind::constant;
+  slide.constant = Vec2(s.top_velocity, 0.0);
+  scene.bodies = {Body{"lower wall", MotionLaw{}, {}}, Body{"upper wall", MotionLaw{}, slide}};
+  // Each wall: wall particles at spacing dx/2 along the whole period (the one at x = length
+  // is the one at x = 0), and under every other one, at the fluid lattice's x = (i + 1/2) dx,
+  // a column of dummy particles at depths (l - 1/2) dx, as generate_walls() places them.
+  for (int body = 0; body < 2; ++body) {
+    const Real y = body == 0 ? 0.0 : s.height;
+    const Vec2 normal(0.0, body == 0 ? -1.0 : 1.0);  // outward, away from the fluid
+    for (int k = 0; k < 2 * nx; ++k) {
+      const Vec2 xw(0.5 * s.dx * k, y);
+      const auto wall = static_cast<std::int32_t>(
+          scene.particles.add(xw, Vec2::Zero(), 0.0, s.rho0, Kind::wall, body, -1, normal));
+      if (k % 2 == 0) continue;
+      for (int l = 1; l <= s.dummy_layers; ++l)
+        scene.particles.add(xw + (l - 0.5) * s.dx * normal, Vec2::Zero(), s.rho0 * s.dx * s.dx, s.rho0, Kind::dummy,
+                            body, wall);
+    }
+  }
+  add_fluid(scene, lattice_fill(Vec2::Zero(), s.length, s.height, s.dx), s.rho0);
+  scene.container.kind = Container::Kind::box;
+  scene.container.lo = {0.0, 0.0};
+  scene.container.hi = {s.length, s.height};
+  Outline lower, upper;
+  lower.points = {{0.0, 0.0}, {s.length, 0.0}};
+  upper.points = {{0.0, s.height}, {s.length, s.height}};
+  upper.body = 1;
+  scene.outlines = {lower, upper};
+  const Real m = (s.dummy_layers + 1) * s.dx;
+  scene.view = {0.0, s.length, -m, s.height + m};
+  return scene;
+}
+
 }  // namespace isph::geometry

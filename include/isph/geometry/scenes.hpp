@@ -131,6 +131,21 @@ struct PeriodicBoxSpec {
 
 Scene periodic_box(const PeriodicBoxSpec& spec);
 
+/// A channel between two straight walls at y = 0 and y = height, periodic along x over
+/// [0, length) (the caller sets the scheme's periodicity to match): body 0 is the lower
+/// wall, at rest; body 1 the upper wall, which slides along itself at top_velocity
+/// (plane Couette flow) or rests (Poiseuille flow, driven by a body force). The walls run
+/// across the periodic ends, so they have no end particles and no corners.
+struct PeriodicChannelSpec {
+  Real length = 0.001, height = 0.001;
+  Real top_velocity = 0.0;
+  Real rho0 = 1000.0;
+  Real dx = 5e-5;
+  int dummy_layers = 4;
+};
+
+Scene periodic_channel(const PeriodicChannelSpec& spec);
+
 /// Body index of the tank and the barrel in revolving_tank().
 inline constexpr int tank_body = 0;
 inline constexpr int barrel_body = 1;
