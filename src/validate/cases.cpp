@@ -766,8 +766,9 @@ CaseResult channel(const CaseOptions& o, const std::string& name) {
   const Real nu = params.real("fluid.viscosity") / params.real("fluid.density");
   const Real F = params.reals("fluid.gravity")[0];
   const Real V0 = params.real("periodic_channel.top_velocity");
-  const Real dx = spacing(o, L / 20.0, L / 40.0, L / 80.0);
-  const int rows = static_cast<int>(std::lround(L / dx));
+  // A whole number of rows between the walls (a convergence study asks for ratios of sqrt 2).
+  const int rows = static_cast<int>(std::lround(L / spacing(o, L / 20.0, L / 40.0, L / 80.0)));
+  const Real dx = L / rows;
   // The scale of the errors: the steady centreline speed (Poiseuille) or the wall speed.
   const Real scale = couette ? V0 : F * L * L / (8.0 * nu);
   auto series = [&](Real y, Real t) {
