@@ -330,10 +330,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     const auto& motion = c.scene.container.motion;
     const Real back = motion.kind == MotionLaw::Kind::fixed ? 0.0 : -motion.angle(sim.time());
     const Real cb = std::cos(back), sb = std::sin(back);
-    auto to_box = [&](const Vec2& x) {
-      const Vec2 rel = x - motion.centre;
-      return Vec2(motion.centre + Vec2(cb * rel.x() - sb * rel.y(), sb * rel.x() + cb * rel.y()));
-    };
+    auto to_box = [&](const Vec2& x) { return Vec2(motion.centre + rotate(x - motion.centre, cb, sb)); };
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != Kind::fluid) continue;
       // Half a spacing of slack across a wall line before a particle counts as lost.

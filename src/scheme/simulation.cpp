@@ -137,11 +137,10 @@ void Simulation<D>::move_boundaries(Real t) {
     if (is_fluid_[i]) continue;
     const Body& b = bodies_[p_.body[i]];
     const auto [c, sn] = pose_[p_.body[i]];
-    auto turn = [c = c, sn = sn](const Vec<D>& a) { return Vec<D>(c * a.x() - sn * a.y(), sn * a.x() + c * a.y()); };
     const Vec<D>& centre = b.position.centre;
-    p_.x[i] = b.position.kind == MotionLaw::Kind::fixed ? p_.x0[i] : Vec<D>(centre + turn(p_.x0[i] - centre));
+    p_.x[i] = b.position.kind == MotionLaw::Kind::fixed ? p_.x0[i] : Vec<D>(centre + rotate(p_.x0[i] - centre, c, sn));
     p_.v[i] = b.velocity_at(p_.x[i], t);
-    p_.n[i] = turn(p_.n0[i]);
+    p_.n[i] = rotate(p_.n0[i], c, sn);
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Basic numeric types shared by every part of the solver.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -23,10 +24,11 @@ inline constexpr Real pi = std::numbers::pi_v<Real>;
 /// z-component of the 2D cross product (a x b).
 inline Real cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
+/// Counter-clockwise rotation of a 2D vector by the angle whose cosine and sine are c, s
+/// (for loops that turn many vectors by one angle).
+inline Vec2 rotate(const Vec2& v, Real c, Real s) { return {c * v.x() - s * v.y(), s * v.x() + c * v.y()}; }
+
 /// Counter-clockwise rotation of a 2D vector by angle theta.
-inline Vec2 rotate(const Vec2& v, Real theta) {
-  const Real c = std::cos(theta), s = std::sin(theta);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
+inline Vec2 rotate(const Vec2& v, Real theta) { return rotate(v, std::cos(theta), std::sin(theta)); }
 
 }  // namespace isph
