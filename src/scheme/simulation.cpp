@@ -238,10 +238,12 @@ void Simulation<D>::solve_pressure(Real dt) {
     // (homogeneous Neumann, paper section 5.1), so it is folded into that column.
     int rows = 0;
     const auto nn = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
+    std::int64_t surface = 0;
+#pragma omp parallel for schedule(static) reduction(+ : surface)
     for (std::int64_t i = 0; i < nn; ++i) {
       if (is_fluid_[i]) {
         is_unknown_[i] = !p_.free_surface[i];
+        surface += p_.free_surface[i];
         continue;
       }
       // A wall particle with no dummy column carries no mass and no equation. A wall
@@ -344,6 +346,8 @@ void Simulation<D>::solve_pressure(Real dt) {
       x_[r] = p_.p[i];  // warm start from the last step's pressure
     }
     csr_.build(A_, rows);
+    report_.free_surface = static_cast<std::size_t>(surface);
+    closed_ = surface == 0;
     fix_closed_domain();
   }
   {
@@ -371,12 +375,10 @@ void Simulation<D>::solve_pressure(Real dt) {
     }
   }
   Real pmin = 0.0;
-  std::size_t nfs = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.kind[i] == Kind::dummy) continue;
     p_.p[i] = is_unknown_[i] ? x_[unknown_of_[i]] : 0.0;
     pmin = std::min(pmin, p_.p[i]);
-    nfs += is_fluid_[i] && p_.free_surface[i];
   }
   for (std::size_t i = 0; i < n; ++i)
     if (p_.kind[i] == Kind::dummy) p_.p[i] = p_.p[p_.mirror[i]];
@@ -390,7 +392,6 @@ void Simulation<D>::solve_pressure(Real dt) {
     }
     p_.p[between_walls_[a]] = sw > 0.0 ? sp / sw : 0.0;
   }
-  report_.free_surface = nfs;
   // Hu & Adams (2009), section 2.5: where negative pressure appears, the pressure
   // gradient uses a background pressure equal to the magnitude of the most negative one.
   report_.p_background = s_.background_pressure ? -pmin : 0.0;
@@ -401,8 +402,6 @@ void Simulation<D>::fix_closed_domain() {
   // With a free surface the Dirichlet rows fix the pressure. Without one, every row of
   // the assembled matrix sums to zero (its diagonal is the sum of its couplings), so
   // the constants are its null space and the system is singular.
-  closed_ = true;
-  for (std::size_t i = 0; i < p_.size() && closed_; ++i) closed_ = !(is_fluid_[i] && p_.free_surface[i]);
   if (!closed_ || A_.rows() == 0) return;
   const auto rows = A_.rows();
   // The matrix is symmetric (volume-weighted rows, equal pair terms), so its range is

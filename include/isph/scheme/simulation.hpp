@@ -115,7 +115,7 @@ class Simulation {
  private:
   template <class K>
   void shift_with(const K& k, Real dt);
-  /// Makes the pressure system of a domain without free surface solvable (settings.closed_domain).
+  /// Makes the pressure system of a domain without free surface (closed_) solvable (settings.closed_domain).
   void fix_closed_domain();
 
   Particles<D> p_;
