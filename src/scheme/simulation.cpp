@@ -311,7 +311,7 @@ void Simulation<D>::solve_pressure(Real dt) {
     // Unknowns numbered cell by cell (the neighbour search's order), not by particle
     // index: a row's neighbours are visited cell by cell, so its columns arrive almost
     // sorted, and the solver's vectors are read almost in order.
-    for (std::size_t i = 0; i < n; ++i) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    for (const auto i : cells_.order()) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
     // The divergence is needed at every particle of an unknown's group.
     for (std::size_t i = 0; i < n; ++i)
       want_div_[i] = is_unknown_[i] || (p_.kind[i] == Kind::dummy && is_unknown_[p_.mirror[i]]);
