@@ -11,6 +11,11 @@
 
 namespace isph {
 
+/// max(t, 0) as (t + |t|) / 2, exact in floating point (t + t = 2t and t + (-t) = 0): a
+/// compiler turns std::max(t, 0.0) in the kernels into a branch that skips the powers
+/// when t <= 0, and that branch goes either way at random from pair to pair.
+[[nodiscard]] inline Real positive_part(Real t) { return 0.5 * (t + std::abs(t)); }
+
 /// W(r) and dW/dr together: the hot loops need both for every pair, and one call shares
 /// q = r/h and the branch between them.
 struct KernelValue {
@@ -52,8 +57,8 @@ struct CubicSpline {
     // (x)+ = max(x, 0): for q < 1 it expands to 1 - 3/2 q^2 + 3/4 q^3. No branch
     // between the pieces, which half the pairs of a step would mispredict.
     const Real q = r * inv_h_;
-    const Real a = std::max<Real>(0.0, 2.0 - q);
-    const Real b = std::max<Real>(0.0, 1.0 - q);
+    const Real a = positive_part(2.0 - q);
+    const Real b = positive_part(1.0 - q);
     return {norm_ * (0.25 * a * a * a - b * b * b), dnorm_ * (3.0 * b * b - 0.75 * a * a)};
   }
 
@@ -91,7 +96,7 @@ struct WendlandC2 {
   [[nodiscard]] KernelValue eval(Real r) const {
     if (!(r < support_)) return {0.0, 0.0};  // exactly zero from r = 2h on
     const Real q = r * inv_h_;
-    const Real a = std::max<Real>(0.0, 1.0 - 0.5 * q);
+    const Real a = positive_part(1.0 - 0.5 * q);
     const Real a3 = a * a * a;
     return {norm_ * a3 * a * (2.0 * q + 1.0), dnorm_ * (-5.0 * q) * a3};
   }
