@@ -42,6 +42,17 @@ inline Real row_times(const SparseMatrix& A, Eigen::Index i, const Real* u) {
   return (s0 + s1) + (s2 + s3);
 }
 
+/// A barrier of the enclosing parallel region, skipped in a team of one thread. libgomp
+/// makes a futex system call at every barrier even in a team of one (measured 1.25 us
+/// per barrier on the CI machine's virtual CPUs, against 0.2 us for the loop it ends;
+/// the paper's case passes about 140 of them per step), so the loops are `nowait` and
+/// the barriers explicit.
+inline void team_barrier() {
+  if (omp_get_num_threads() > 1) {
+#pragma omp barrier
+  }
+}
+
 }  // namespace
 
 SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s) {
@@ -84,7 +95,7 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
 #pragma omp parallel if (n >= parallel_min_rows)
   {
     // r = b - A x, r0 = r; |r|^2 and |b|^2.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (Eigen::Index q = 0; q < nb; ++q) {
       Real rr = 0.0, bb = 0.0;
       const Eigen::Index end = std::min(n, (q + 1) * block_rows);
@@ -104,6 +115,7 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
       part[slots * q] = rr;
       part[slots * q + 1] = bb;
     }
+    team_barrier();
     Real rr = total(0);
     const Real tol2 = tol * tol * total(1);
     Real r0_sq = rr;
@@ -115,8 +127,8 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
         // r has become orthogonal to the shadow residual r0: restart from the true
         // residual with a new r0 (as Eigen does). Every thread takes this branch; the
         // barrier lets all of them finish reading the last totals first.
-#pragma omp barrier
-#pragma omp for schedule(static)
+        team_barrier();
+#pragma omp for schedule(static) nowait
         for (Eigen::Index q = 0; q < nb; ++q) {
           Real acc = 0.0;
           const Eigen::Index end = std::min(n, (q + 1) * block_rows);
@@ -127,19 +139,21 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
           }
           part[slots * q] = acc;
         }
+        team_barrier();
         rho_new = r0_sq = rr = total(0);
         if (restarts++ == 0) it = 0;
       }
       const Real beta = (rho_new / rho) * (alpha / w);
       rho = rho_new;
       // p = r + beta (p - w v), y = M^-1 p.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (Eigen::Index i = 0; i < n; ++i) {
         p[i] = r[i] + beta * (p[i] - w * v[i]);
         y[i] = dinv[i] * p[i];
       }
+      team_barrier();
       // v = A y, with r0 . v.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (Eigen::Index q = 0; q < nb; ++q) {
         Real acc = 0.0;
         const Eigen::Index end = std::min(n, (q + 1) * block_rows);
@@ -149,17 +163,19 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
         }
         part[slots * q] = acc;
       }
+      team_barrier();
       const Real r0v = total(0);
       if (!(std::abs(r0v) > 0.0) || !std::isfinite(r0v)) break;  // breakdown: reported as not converged
       alpha = rho / r0v;
       // s = r - alpha v, z = M^-1 s.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (Eigen::Index i = 0; i < n; ++i) {
         sv[i] = r[i] - alpha * v[i];
         z[i] = dinv[i] * sv[i];
       }
+      team_barrier();
       // t = A z, with t . s and t . t.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (Eigen::Index q = 0; q < nb; ++q) {
         Real ts = 0.0, tt = 0.0;
         const Eigen::Index end = std::min(n, (q + 1) * block_rows);
@@ -171,10 +187,11 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
         part[slots * q + 1] = ts;
         part[slots * q + 2] = tt;
       }
+      team_barrier();
       const Real ts = total(1), tt = total(2);
       w = tt > 0.0 ? ts / tt : 0.0;
       // x += alpha y + w z, r = s - w t, with |r|^2 and r0 . r for the next step.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (Eigen::Index q = 0; q < nb; ++q) {
         Real acc_rr = 0.0, acc_rho = 0.0;
         const Eigen::Index end = std::min(n, (q + 1) * block_rows);
@@ -187,13 +204,14 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
         part[slots * q + 3] = acc_rr;
         part[slots * q + 4] = acc_rho;
       }
+      team_barrier();
       rr = total(3);
       rho_new = total(4);
       ++it;
       if (!std::isfinite(rr)) break;
     }
     // The verdict is on the true residual of the returned x, not the recurrence's.
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (Eigen::Index q = 0; q < nb; ++q) {
       Real acc = 0.0;
       bool ok = true;
@@ -206,7 +224,8 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
       part[slots * q + 5] = acc;
       part[slots * q + 6] = ok ? 1.0 : 0.0;
     }
-#pragma omp single
+    team_barrier();
+#pragma omp masked
     {
       iterations = it;
       residual = std::sqrt(total(5));
