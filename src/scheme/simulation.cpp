@@ -53,6 +53,7 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, Sche
   div_.assign(n, 0.0);
   is_unknown_.assign(n, 0);
   unknown_of_.assign(n, -1);
+  column_.assign(n, -1);
   want_div_.assign(n, 0);
   // Pressure groups: each wall particle with the dummy particles that mirror it.
   group_offsets_.assign(n + 1, 0);
@@ -312,6 +313,11 @@ void Simulation<D>::solve_pressure(Real dt) {
     // index: a row's neighbours are visited cell by cell, so its columns arrive almost
     // sorted, and the solver's vectors are read almost in order.
     for (const auto i : cells_.order()) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    // The column each particle's pressure enters: its own unknown, or for a dummy its
+    // wall particle's (-1: Dirichlet p = 0 on the free surface, or no equation).
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i)
+      column_[i] = unknown_of_[p_.kind[i] == Kind::dummy ? static_cast<std::size_t>(p_.mirror[i]) : i];
     // The divergence is needed at every particle of an unknown's group.
     for (std::size_t i = 0; i < n; ++i)
       want_div_[i] = is_unknown_[i] || (p_.kind[i] == Kind::dummy && is_unknown_[p_.mirror[i]]);
@@ -367,17 +373,17 @@ void Simulation<D>::solve_pressure(Real dt) {
           // of its own. Coupling walls to walls would let pressure diffuse along the
           // wall layers to the dry wall above the free surface and leak the source.
           if (!is_fluid_[q] && !is_fluid_[j]) continue;
-          const auto col = p_.kind[j] == Kind::dummy ? p_.mirror[j] : j;
-          if (col == i) continue;  // the same unknown on both sides: p_q - p_j = 0
+          const int col = column_[j];
+          if (col == r) continue;  // the same unknown on both sides: p_q - p_j = 0
           // Eq. 13 with the sign turned so the diagonal is positive:
           //   sum_j a_qj (p_q - p_j) = -div v*_q / dt,  a_qj = -laplacian_coefficient >= 0.
           const Real a = -Vq * ops::laplacian_coefficient(pc_.f[e], p_.m[j], rho_op_[q], rho_op_[j]);
           diag += a;
-          if (!is_unknown_[col]) continue;  // Dirichlet p = 0 on the free surface
-          int& at = slot[static_cast<std::size_t>(unknown_of_[col])];
+          if (col < 0) continue;  // Dirichlet p = 0 on the free surface
+          int& at = slot[static_cast<std::size_t>(col)];
           if (at < 0) {
             at = len;
-            cols[len] = unknown_of_[col];
+            cols[len] = col;
             vals[len] = -a;
             ++len;
           } else {
@@ -554,30 +560,29 @@ void Simulation<D>::advect(Real dt) {
 }
 
 template <int D>
-template <class K>
-void Simulation<D>::shift_with(const K& k, Real dt) {
+void Simulation<D>::shift_particles(Real dt) {
+  StageTimer timer(times_.advect);
   const auto n = static_cast<std::int64_t>(p_.size());
   const Real h = s_.h();
-  const Real inv_w_dx = 1.0 / k.W(s_.dx);
+  const Real inv_w_dx = 1.0 / std::visit([&](const auto& k) { return k.W(s_.dx); }, kernel_);
   const Real limit = 0.1 * s_.dx;
-  const bool wrap = s_.periodic.any();
-  // Displacements first, from the positions after advection, then applied: every
-  // particle sees the same configuration.
+  // The concentration gradient from the step's pair cache, i.e. on the configuration at
+  // the start of the step (as the free-surface flags that exclude particles from the
+  // shift), not re-evaluated at the advected positions: the two differ by the step's
+  // displacement, a few hundredths of dx in the paper's case, and the cache saves a
+  // kernel evaluation per pair (about a tenth of the step). Displacements first, then
+  // applied.
+  const Real* w = pc_.w.data();
+  const Vec<D>* gw = pc_.gw.data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     acc_[i] = Vec<D>::Zero();
     if (!is_fluid_[i] || p_.free_surface[i]) continue;
     Vec<D> grad_c = Vec<D>::Zero();
-    for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
-      const auto j = nl_.indices[q];
-      // Positions after advection, so the pair cache does not apply.
-      const Vec<D> rij = wrap ? s_.periodic.nearest(p_.x[i] - p_.x[j]) : Vec<D>(p_.x[i] - p_.x[j]);
-      const Real r = rij.norm();
-      if (!(r > 0.0)) continue;
-      const KernelValue kv = k.eval(r);
-      const Real f = kv.w * inv_w_dx;
+    for (auto e = nl_.begin(i); e < nl_.end(i); ++e) {
+      const Real f = w[e] * inv_w_dx;
       // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
-      grad_c += (p_.m[j] / s_.rho0 * (1.0 + 0.2 * f * f * f * f) * kv.dw / r) * rij;
+      grad_c += (p_.m[nl_.indices[e]] / s_.rho0 * (1.0 + 0.2 * f * f * f * f)) * gw[e];
     }
     Vec<D> d = -(s_.shifting_coefficient * h * p_.v[i].norm() * dt) * grad_c;
     const Real len = d.norm();
@@ -587,12 +592,6 @@ void Simulation<D>::shift_with(const K& k, Real dt) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)
     if (is_fluid_[i]) p_.x[i] = s_.periodic.wrap(p_.x[i] + acc_[i]);
-}
-
-template <int D>
-void Simulation<D>::shift_particles(Real dt) {
-  StageTimer timer(times_.advect);
-  std::visit([&](const auto& k) { shift_with(k, dt); }, kernel_);
 }
 
 template <int D>
@@ -664,44 +663,56 @@ StepReport Simulation<D>::advance(Real dt) {
 
 template <int D>
 typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>& centre) const {
-  const std::size_t n = p_.size();
-  std::vector<Vec<D>> f(n, Vec<D>::Zero());
-  std::vector<Real> tq(n, 0.0), tqv(n, 0.0);
-  std::visit(
-      [&](const auto& k) {
-        using K = std::decay_t<decltype(k)>;
-        const auto ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < ni; ++i) {
-          if (!is_fluid_[i]) continue;
-          for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
-            const auto j = nl_.indices[q];
-            if (is_fluid_[j] || p_.body[j] != body) continue;
-            const Vec<D> rij = s_.periodic.nearest(p_.x[i] - p_.x[j]);
-            const Real r = rij.norm();
-            const Vec<D> g = grad_W<K, D>(k, rij, r);
-            // The pair forces of Eq. 10 and of the viscous term (Eq. 12, or Monaghan's
-            // form) on fluid particle i from boundary particle j; the body feels the
-            // opposite. The torque is taken at x_j: for Monaghan's central force the
-            // same as at x_i, for Eq. 12 not (its pair force is not along r_ij).
-            const Vec<D> on_i_pressure =
-                -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
-            const Vec<D> on_i_visc = viscous_pair_force(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
-            const Vec<D> on_body = -(on_i_pressure + on_i_visc);
-            f[i] += on_body;
-            tq[i] += cross2(p_.x[j] - centre, on_body);
-            tqv[i] -= cross2(p_.x[j] - centre, on_i_visc);
-          }
-        }
-      },
-      kernel_);
   Load load;
-  for (std::size_t i = 0; i < n; ++i) {
-    load.force += f[i];
-    load.torque += tq[i];
-    load.viscous_torque += tqv[i];
+  const std::size_t n = p_.size();
+  if (nl_.particles() != n || pc_.gw.size() != nl_.pairs()) return load;  // no step taken yet
+  load_f_.resize(n);
+  load_tq_.resize(n);
+  load_tqv_.resize(n);
+  const bool extrapolated = s_.viscous_wall == ViscousWall::extrapolated;
+  const bool monaghan = s_.viscous_operator == ViscousOperator::monaghan;
+  const Real eta2 = 0.01 * s_.h() * s_.h();
+  const auto ni = static_cast<std::int64_t>(n);
+  // The pairs of the last step, with its geometry (the pair cache): the forces the fluid
+  // felt from the body in that step, with the new pressure of Eq. 10 and the new
+  // velocities in the viscous term. Per particle, then summed in index order, so the sum
+  // is the same for any thread count.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < ni; ++i) {
+    Vec<D> f = Vec<D>::Zero();
+    Real tq = 0.0, tqv = 0.0;
+    if (is_fluid_[i]) {
+      for (auto e = nl_.begin(i); e < nl_.end(i); ++e) {
+        const auto j = static_cast<std::size_t>(nl_.indices[e]);
+        if (is_fluid_[j] || p_.body[j] != body) continue;
+        const Vec<D>& g = pc_.gw[e];
+        // The pair forces of Eq. 10 and of the viscous term (Eq. 12, or Monaghan's form)
+        // on fluid particle i from boundary particle j; the body feels the opposite. The
+        // torque is taken at x_j: for Monaghan's central force the same as at x_i, for
+        // Eq. 12 not (its pair force is not along r_ij).
+        const Vec<D> on_i_pressure =
+            -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
+        const Real beta = extrapolated ? beta_[e] : 1.0;
+        const Vec<D> dv = beta * (p_.v[i] - p_.v[j] - (extrapolated ? offset_[e] : Vec<D>::Zero()));
+        const Real c = p_.m[i] * s_.mu * p_.m[j] / (rho_op_[i] * rho_op_[j]);
+        const Vec<D> on_i_visc =
+            monaghan ? ops::monaghan_pair<D>(c, pc_.r[e], g, eta2, dv) : ops::morris_pair<D>(c, pc_.f[e], dv);
+        const Vec<D> on_body = -(on_i_pressure + on_i_visc);
+        f += on_body;
+        tq += cross2(Vec<D>(p_.x[j] - centre), on_body);
+        tqv -= cross2(Vec<D>(p_.x[j] - centre), on_i_visc);
+      }
+    }
+    load_f_[i] = f;
+    load_tq_[i] = tq;
+    load_tqv_[i] = tqv;
   }
-  if (s_.viscous_operator == ViscousOperator::morris) add_transpose_traction(body, centre, load);
+  for (std::size_t i = 0; i < n; ++i) {
+    load.force += load_f_[i];
+    load.torque += load_tq_[i];
+    load.viscous_torque += load_tqv_[i];
+  }
+  if (!monaghan) add_transpose_traction(body, centre, load);
   return load;
 }
 

@@ -95,7 +95,9 @@ class Simulation {
   /// gravity, plus the fictitious forces in a turning frame.
   [[nodiscard]] Vec<D> body_force(const Vec<D>& x, const Vec<D>& v, Real t) const;
   /// The pressure force and viscous force (per unit depth in 2D) that the fluid
-  /// exerts on one body, and the torque about `centre` (z component).
+  /// exerts on one body, and the torque about `centre` (z component): the pair forces
+  /// of the last step, on its pair geometry, with the present pressure and velocities
+  /// (zero before the first step).
   struct Load {
     Vec<D> force = Vec<D>::Zero();
     Real torque = 0.0;
@@ -123,8 +125,6 @@ class Simulation {
   }
 
  private:
-  template <class K>
-  void shift_with(const K& k, Real dt);
   /// load_on_body with Eq. 12: the part of the viscous traction, mu (grad v)^T n, that its
   /// pair forces do not carry, from the body's rigid motion along its wetted wall.
   void add_transpose_traction(int body, const Vec<D>& centre, Load& load) const;
@@ -147,6 +147,9 @@ class Simulation {
   // Scratch arrays of the scheme, kept here and reused so that the time loop does not
   // allocate once sizes settle.
   std::vector<Vec<D>> v_old_, v_star_, acc_;
+  // Per-particle parts of load_on_body (a query between steps, so its scratch is mutable).
+  mutable std::vector<Vec<D>> load_f_;
+  mutable std::vector<Real> load_tq_, load_tqv_;
   std::vector<std::pair<Real, Real>> pose_;  ///< cos and sin of each body's angle, this step
   std::vector<Real> rho_op_, div_;
   std::vector<std::uint8_t> is_fluid_, is_unknown_, want_div_;
@@ -163,7 +166,7 @@ class Simulation {
   [[nodiscard]] std::size_t group_member(std::size_t i, std::int64_t g) const {
     return g < 0 ? i : static_cast<std::size_t>(group_members_[group_offsets_[i] + g]);
   }
-  std::vector<int> unknown_of_, capacity_;
+  std::vector<int> unknown_of_, column_, capacity_;  ///< column_: unknown_of_ of the particle's pressure group
   std::vector<std::uint8_t> row_isolated_;  ///< rows with no coupling (p = 0)
   bool closed_ = false;                     ///< no free surface in the last solve
   linalg::CsrBuilder csr_;
