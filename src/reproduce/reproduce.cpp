@@ -187,7 +187,7 @@ RunOutput run_one(const PaperRun& r, const Options& opt, std::size_t index, std:
       "revolving_tank.angular_velocity=" + fmt_g(r.omega, 17),
       std::string("revolving_tank.frame=") + (r.rotating ? "rotating" : "inertial"),
       std::string("revolving_tank.centrifugal=") + (r.centrifugal ? "true" : "false"),
-      "revolving_tank.turns=1",
+      "revolving_tank.turns=" + fmt_g(opt.turns, 17),
       "output.pictures=false",
   };
   if (opt.coarse) sets.push_back("discretisation.spacing=" + fmt_g(coarse_spacing, 17));
@@ -715,7 +715,8 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
         << ", \"p_range\": " << jnum(m.p_max - m.p_min) << ", \"p_max_smoothed\": " << jnum(m.p_max_smoothed)
         << ", \"p_max_place\": {\"x_tank\": " << jnum(m.p_max_tank.x()) << ", \"y_tank\": " << jnum(m.p_max_tank.y())
         << ", \"across\": " << jnum(m.p_max_zone.across) << ", \"height\": " << jnum(m.p_max_zone.height)
-        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
+        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"p_lower_across\": " << jnum(m.p_lower_across)
+        << ", \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
         << jnum(m.centroid_tank.y()) << "], \"mean_speed_bottom\": " << jnum(m.mean_speed_bottom)
         << ", \"mean_speed_right\": " << jnum(m.mean_speed_right) << ", \"wall_gaps\": [";
       for (std::size_t g = 0; g < m.gaps.size(); ++g)
@@ -930,7 +931,7 @@ Result reproduce(const Options& opt) {
     tank.start_angle = params.real("revolving_tank.start_angle");
   }
   res.dx = res.runs.front().dx;
-  if (runs.size() == paper_runs().size()) res.statements = statements(res);
+  if (runs.size() == paper_runs().size() && opt.turns >= 1.0) res.statements = statements(res);
   if (!opt.out_dir.empty()) {
     res.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the report states it
     write_outputs(opt, res, outs, tank);

@@ -88,11 +88,26 @@ TEST_F(PaperCoarse, TheCentrifugalShiftIsLargerAtHigherSpeed) {
   EXPECT_GT(mean_shift(2.5), mean_shift(0.5));
 }
 
-TEST_F(PaperCoarse, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {
-  const auto* slow = result().run("inertial-0.5").at(6);
-  const auto* fast = result().run("inertial-2.5").at(6);
+// The corner peak of the pressure at 3pi/2 and 2.5 rad/s takes a finer spacing than the
+// other directions: measured, the largest smoothed pressure sits across = 0.55 (0.5 rad/s)
+// and 0.55 (2.5 rad/s) at dx = 2.5 mm, 0.51 and 0.51 at 2 mm, but 0.44 and 0.99 (the lower
+// right corner) at 1.5 mm and 0.46 and 1.00 at the paper's 1 mm. So these two runs are at
+// 1.5 mm, and only to 0.8 of a turn (past alpha = 3pi/2).
+TEST(PaperAtOneAndAHalfMillimetres, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {
+  omp_set_num_threads(2);
+  Options opt;
+  opt.progress = false;
+  opt.animations = false;
+  opt.only = {"inertial-0.5", "inertial-2.5"};
+  opt.overrides = {"discretisation.spacing=0.0015"};
+  opt.turns = 0.8;
+  opt.concurrent_runs = 2;
+  const Result res = isph::reproduce::reproduce(opt);
+  const auto* slow = res.run("inertial-0.5").at(6);
+  const auto* fast = res.run("inertial-2.5").at(6);
   ASSERT_NE(slow, nullptr);
   ASSERT_NE(fast, nullptr);
   EXPECT_GT(fast->p_max_zone.across, slow->p_max_zone.across);
-  EXPECT_LT(fast->p_max_zone.height, 1.0 / 3.0) << "the maximum stays in the lower third";
+  EXPECT_EQ(slow->p_max_zone.zone, "bottom");
+  EXPECT_EQ(fast->p_max_zone.zone, "lower right corner");
 }

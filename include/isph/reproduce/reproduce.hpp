@@ -43,6 +43,10 @@ struct Options {
   /// particles), so whole runs side by side use the cores better than one run's parallel
   /// loops; each run's result is the same either way (thread-count independent).
   int concurrent_runs = 0;
+  /// The part of a turn each run covers: 1 for the report (the paper's figures span one
+  /// turn); less for a test that needs only the first moments (the moments past the end
+  /// are missing, and the turn means cover the part run).
+  Real turns = 1.0;
 };
 
 /// The load on the tank at one step: the torque a motor must give to turn it (minus the
