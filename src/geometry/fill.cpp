@@ -5,16 +5,20 @@
 
 namespace isph::geometry {
 
-bool AnnularSector::contains(const Vec2& p) const {
+AnnularSector::Test AnnularSector::test() const {
+  const Real half = 0.5 * (theta2 - theta1);
+  const Real mid = 0.5 * (theta1 + theta2);
+  return {centre, r_in, r_out, Vec2(std::cos(mid), std::sin(mid)), std::cos(half), half >= pi};
+}
+
+bool AnnularSector::Test::operator()(const Vec2& p) const {
   const Vec2 r = p - centre;
   const Real rn = r.norm();
   if (rn < r_in || rn > r_out) return false;
   // The angle from the sector's mid-line is at most half the opening: valid for any
   // theta1, and without an atan2 (the runner asks this of every particle every step).
-  const Real half = 0.5 * (theta2 - theta1);
-  if (half >= pi) return true;
-  const Real mid = 0.5 * (theta1 + theta2);
-  return r.dot(Vec2(std::cos(mid), std::sin(mid))) >= rn * std::cos(half) - 1e-12 * rn;
+  if (full) return true;
+  return r.dot(mid) >= rn * cos_half - 1e-12 * rn;
 }
 
 Real sector_fill_level(const AnnularSector& s, Real fill) {

@@ -13,10 +13,6 @@ Vec2 Container::to_container_frame(const Vec2& x, Real t) const {
 
 bool Container::contains(const Vec2& x, Real t) const { return contains_local(to_container_frame(x, t)); }
 
-bool Container::contains_local(const Vec2& y) const {
-  if (kind == Kind::sector) return sector.contains(y);
-  return y.x() >= lo.x() && y.x() <= hi.x() && y.y() >= lo.y() && y.y() <= hi.y();
-}
 
 namespace {
 

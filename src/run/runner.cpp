@@ -333,13 +333,14 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     const Real back = motion.kind == MotionLaw::Kind::fixed ? 0.0 : -motion.angle(sim.time());
     const Real cb = std::cos(back), sb = std::sin(back);
     auto to_box = [&](const Vec2& x) { return Vec2(motion.centre + rotate(x - motion.centre, cb, sb)); };
+    const auto inside = c.scene.container.local_test();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != Kind::fluid) continue;
       // Half a spacing of slack across a wall line before a particle counts as lost.
       const Vec2 y = to_box(p.x[i]);
-      bool far_out = !c.scene.container.contains_local(y);
+      bool far_out = !inside(y);
       for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
-        if (far_out && c.scene.container.contains_local(to_box(p.x[i] + d))) far_out = false;
+        if (far_out && inside(to_box(p.x[i] + d))) far_out = false;
       if (far_out) {
         std::ostringstream msg;
         msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()

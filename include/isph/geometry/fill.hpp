@@ -18,8 +18,19 @@ struct AnnularSector {
   Real r_in = 0.05, r_out = 0.1;
   Real theta1 = 0.0, theta2 = 1.0;
 
+  /// The membership test with its trigonometry done once, for a loop over many points.
+  struct Test {
+    Vec2 centre;
+    Real r_in, r_out;
+    Vec2 mid;       ///< unit vector along the sector's mid-line
+    Real cos_half;  ///< cosine of half the opening
+    bool full;      ///< an opening of 2 pi or more
+    [[nodiscard]] bool operator()(const Vec2& p) const;
+  };
+  [[nodiscard]] Test test() const;
+
   [[nodiscard]] Real area() const { return 0.5 * (theta2 - theta1) * (r_out * r_out - r_in * r_in); }
-  [[nodiscard]] bool contains(const Vec2& p) const;
+  [[nodiscard]] bool contains(const Vec2& p) const { return test()(p); }
 };
 
 /// The height y_s of a horizontal free surface below which the sector holds the

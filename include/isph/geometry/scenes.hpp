@@ -23,7 +23,18 @@ struct Container {
   /// True if x (at time t) lies inside the container's walls (on a wall line counts as inside).
   [[nodiscard]] bool contains(const Vec2& x, Real t) const;
   /// The same for a point y already in the container's own frame.
-  [[nodiscard]] bool contains_local(const Vec2& y) const;
+  [[nodiscard]] bool contains_local(const Vec2& y) const { return local_test()(y); }
+  /// contains_local with its set-up done once, for a loop over many points.
+  struct LocalTest {
+    Kind kind;
+    AnnularSector::Test sector;
+    Vec2 lo, hi;
+    [[nodiscard]] bool operator()(const Vec2& y) const {
+      if (kind == Kind::sector) return sector(y);
+      return y.x() >= lo.x() && y.x() <= hi.x() && y.y() >= lo.y() && y.y() <= hi.y();
+    }
+  };
+  [[nodiscard]] LocalTest local_test() const { return {kind, sector.test(), lo, hi}; }
   /// Maps x at time t into the container's own frame (its position at t = 0).
   [[nodiscard]] Vec2 to_container_frame(const Vec2& x, Real t) const;
 };
