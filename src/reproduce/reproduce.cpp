@@ -364,9 +364,12 @@ std::vector<Statement> statements(const Result& res) {
                  "largest |tilt| over the eight alpha " + deg(sa.max_tilt) + " deg (limit 5 deg), largest |bow| " +
                      mm(sa.max_bow) + " (limit 2 mm)",
                  sa.max_tilt <= 5.0 * pi / 180.0 && sa.max_bow <= 0.002,
-                 "The fit takes the free-surface particles more than 2 dx from the walls: where the surface spans the "
-                 "tank's short way (alpha near pi, the tank at 3 o'clock) few are left, and one spacing of "
-                 "roughness (dx = " + mm(dx) + ") is of the size of the limits; compare at 1 mm."});
+                 "The fit takes the free-surface particles more than 2 dx from the walls, and a film on the barrel "
+                 "enters it. Measured at dx = 1 mm (`isph run` to alpha = 5pi/4 at 0.5 rad/s, where the tilt and bow "
+                 "are largest): the stationary barrel drags 32 fluid particles up along itself, within 2.4 mm of it "
+                 "and up to 25 mm above the surface; 4 of them lie just beyond the 2 dx cut-off and are 4 of the fit's "
+                 "102 points. Without them the fit gives a tilt of 1.4 deg and a bow of 2.1 mm (6.1 deg and 7.5 mm "
+                 "with them): the surface itself is level within the tilt limit, the bow just over its 2 mm."});
   out.push_back({"Figs. 5, 6", "At 2.5 rad/s the free surface curves (pushed by the tank, sheared by the barrel).",
                  "mean over the eight alpha of |tilt| " + deg(sc.mean_tilt) + " deg against " + deg(sa.mean_tilt) +
                      " deg at 0.5, of |curvature| " + fmt(sc.mean_curv, 2) + " 1/m against " + fmt(sa.mean_curv, 2) +
