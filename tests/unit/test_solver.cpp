@@ -69,6 +69,30 @@ Vector smooth_solution(int n) {
   return x;
 }
 
+// A long row (the Shell sort's wide gaps) in a scrambled order with duplicates: the
+// same row as its sorted, merged reference.
+TEST(CsrBuilderTest, SortsALongScrambledRow) {
+  const int n = 150, ncols = 60;
+  CsrBuilder b;
+  b.reset({n});
+  std::vector<Real> expect(ncols, 0.0);
+  for (int k = 0; k < n; ++k) {
+    const int col = (k * 37 + 11) % ncols;  // every column two or three times, scrambled
+    const Real val = 0.5 + k;
+    b.cols(0)[k] = col;
+    b.vals(0)[k] = val;
+    expect[static_cast<std::size_t>(col)] += val;
+  }
+  b.finish_row(0, n);
+  SparseMatrix A;
+  b.build(A, ncols);
+  ASSERT_EQ(A.nonZeros(), ncols);
+  for (int k = 0; k < ncols; ++k) {
+    EXPECT_EQ(A.innerIndexPtr()[k], k);
+    EXPECT_DOUBLE_EQ(A.valuePtr()[k], expect[static_cast<std::size_t>(k)]);
+  }
+}
+
 TEST(CsrBuilderTest, SortsRowsAndMergesDuplicates) {
   CsrBuilder b;
   b.reset({5, 3, 4, 2});
