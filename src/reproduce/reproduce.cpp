@@ -347,6 +347,16 @@ Stats stats(const RunRecord& r) {
 
 std::string mm(Real v) { return fmt(1000.0 * v, 2) + " mm"; }
 
+/// The barrel-tip measure at each of the eight moments of a run, "-" where none was taken.
+std::string tips_per_alpha(const RunRecord& r) {
+  std::string out;
+  for (int k = 1; k <= moments_per_turn; ++k) {
+    const MomentMetrics* m = r.at(k);
+    out += (k > 1 ? ", " : "") + (m && m->tip_points ? mm(m->barrel_tip) : std::string("-"));
+  }
+  return out;
+}
+
 std::vector<Statement> statements(const Result& res) {
   std::vector<Statement> out;
   const Real dx = res.dx;
@@ -379,8 +389,14 @@ std::vector<Statement> statements(const Result& res) {
                  sc.mean_tilt > sa.mean_tilt && sc.mean_curv > sa.mean_curv, ""});
   out.push_back({"Figs. 5, 6", "At 2.5 rad/s a small convex tip forms on the barrel side.",
                  "mean height of the free-surface particles within 3 dx of the barrel above the fitted surface, over the "
-                 "eight alpha: " + mm(sc.mean_tip) + " at 2.5 against " + mm(sa.mean_tip) + " at 0.5",
-                 sc.mean_tip > 0.0 && sc.mean_tip > sa.mean_tip, ""});
+                 "eight alpha: " + mm(sc.mean_tip) + " at 2.5 against " + mm(sa.mean_tip) + " at 0.5; per alpha (pi/4 "
+                 "... 2pi) at 2.5: " + tips_per_alpha(c) + "; at 0.5: " + tips_per_alpha(a),
+                 sc.mean_tip > 0.0 && sc.mean_tip > sa.mean_tip,
+                 "The mean mixes two kinds of moment. With the tank above the barrel's centre (alpha from pi/4 to pi) "
+                 "the free surface ends on the barrel and the measure is the tip the paper means. From 5pi/4 to 7pi/4 "
+                 "the tank hangs below the centre and the barrel is its floor: the free-surface particles within 3 dx "
+                 "of it are where the fluid leaves the barrel beside a side wall, far below the fitted surface, and "
+                 "they pull the mean down; compare the moments one by one."});
   out.push_back({"Figs. 5, 6", "At 2.5 rad/s a clearance appears between the fluid and a wall.",
                  "largest distance from a submerged wall sample to the fluid: " + mm(sc.max_gap) + " (" + sc.gap_where +
                      ") at 2.5 against " + mm(sa.max_gap) + " at 0.5; a clearance = more than 2 dx = " + mm(2 * dx),
