@@ -1,5 +1,6 @@
 #include "isph/run/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -334,21 +335,28 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     const Real cb = std::cos(back), sb = std::sin(back);
     auto to_box = [&](const Vec2& x) { return Vec2(motion.centre + rotate(x - motion.centre, cb, sb)); };
     const auto inside = c.scene.container.local_test();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    // The first fluid particle outside, if any (a minimum index: the same for any thread count).
+    const auto np = static_cast<std::int64_t>(p.size());
+    std::int64_t lost = np;
+#pragma omp parallel for schedule(static) reduction(min : lost)
+    for (std::int64_t k = 0; k < np; ++k) {
+      const auto i = static_cast<std::size_t>(k);
       if (p.kind[i] != Kind::fluid) continue;
       // Half a spacing of slack across a wall line before a particle counts as lost.
       const Vec2 y = to_box(p.x[i]);
       bool far_out = !inside(y);
       for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
         if (far_out && inside(to_box(p.x[i] + d))) far_out = false;
-      if (far_out) {
-        std::ostringstream msg;
-        msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()
-            << " s, at x = (" << p.x[i].x() << ", " << p.x[i].y() << "); the state before that step is written as "
-            << "the last frame and checkpoint";
-        write_last_good_state();
-        throw DivergenceError(msg.str());
-      }
+      if (far_out) lost = std::min(lost, k);
+    }
+    if (lost < np) {
+      const auto i = static_cast<std::size_t>(lost);
+      std::ostringstream msg;
+      msg << "fluid particle " << p.id[i] << " left the container at step " << sim.steps() << ", t = " << sim.time()
+          << " s, at x = (" << p.x[i].x() << ", " << p.x[i].y() << "); the state before that step is written as "
+          << "the last frame and checkpoint";
+      write_last_good_state();
+      throw DivergenceError(msg.str());
     }
 
     if (opt.on_step) opt.on_step(sim, c);

@@ -95,26 +95,34 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<Body> bodies, Sche
 }
 
 template <int D>
-Vec<D> Simulation<D>::body_force(const Vec<D>& x, const Vec<D>& v, Real t) const {
-  if (!s_.frame.rotating) return s_.gravity;
-  const MotionLaw& f = s_.frame.rotation;
+typename Simulation<D>::FrameAt Simulation<D>::frame_at(Real t) const {
+  FrameAt f;
+  f.gravity = s_.gravity;
+  f.centre = Vec<D>::Zero();
+  if (!s_.frame.rotating) return f;
+  const MotionLaw& m = s_.frame.rotation;
   // Gravity is fixed in the inertial frame, so in the turning frame it turns back by
   // the frame's angle.
-  Vec<D> a = rotate(s_.gravity, -f.angle(t));
-  const Real w = f.angular_velocity(t);
-  const Vec<D> r = x - f.centre;
-  if (s_.frame.centrifugal) a += w * w * r;                            // -Omega x (Omega x r)
-  if (s_.frame.coriolis) a += 2.0 * w * Vec<D>(v.y(), -v.x());         // -2 Omega x v
-  if (s_.frame.euler) a -= f.angular_acceleration(t) * Vec<D>(-r.y(), r.x());  // -dOmega/dt x r
-  return a;
+  f.gravity = rotate(s_.gravity, -m.angle(t));
+  f.centre = m.centre;
+  f.w = m.angular_velocity(t);
+  f.dw = m.angular_acceleration(t);
+  f.centrifugal = s_.frame.centrifugal;
+  f.coriolis = s_.frame.coriolis;
+  f.euler = s_.frame.euler;
+  return f;
 }
 
 template <int D>
 std::array<Real, 3> Simulation<D>::time_step_limits() const {
   Real vmax = 0.0, fmax = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
+  const FrameAt frame = frame_at(t_);
+  const auto n = static_cast<std::int64_t>(p_.size());
+  // Maxima: the same for any thread count and order.
+#pragma omp parallel for schedule(static) reduction(max : vmax, fmax)
+  for (std::int64_t i = 0; i < n; ++i) {
     vmax = std::max(vmax, p_.v[i].norm());
-    if (is_fluid_[i]) fmax = std::max(fmax, body_force(p_.x[i], p_.v[i], t_).norm());
+    if (is_fluid_[i]) fmax = std::max(fmax, frame.body_force(p_.x[i], p_.v[i]).norm());
   }
   const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
   return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
@@ -242,10 +250,11 @@ template <int D>
 void Simulation<D>::predict(Real dt) {
   StageTimer timer(times_.predict);
   const auto n = static_cast<std::int64_t>(p_.size());
+  const FrameAt frame = frame_at(t_);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     v_old_[i] = p_.v[i];
-    acc_[i] = is_fluid_[i] ? body_force(p_.x[i], p_.v[i], t_) : Vec<D>::Zero();
+    acc_[i] = is_fluid_[i] ? frame.body_force(p_.x[i], p_.v[i]) : Vec<D>::Zero();
   }
   if (s_.viscous_scheme == ViscousScheme::backward_euler) {
     // (I - dt L) v~ = v^n, warm-started from v^n, then v* = v~ + dt F: the body force is
@@ -648,15 +657,21 @@ StepReport Simulation<D>::advance(Real dt) {
   t_ += dt;
   ++step_;
 
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (!is_fluid_[i]) continue;
-    if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.p[i])) {
-      std::ostringstream msg;
-      msg << "the solution diverged at step " << step_ << ", t = " << t_ << " s: fluid particle " << p_.id[i]
-          << " has a non-finite value (x = " << p_.x[i].transpose() << ", v = " << p_.v[i].transpose()
-          << ", p = " << p_.p[i] << ")";
-      throw DivergenceError(msg.str());
-    }
+  // The first fluid particle with a non-finite value, if any (a minimum: the same for any
+  // thread count).
+  const auto n = static_cast<std::int64_t>(p_.size());
+  std::int64_t bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid_[i] && (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.p[i])))
+      bad = std::min(bad, i);
+  if (bad < n) {
+    const auto i = static_cast<std::size_t>(bad);
+    std::ostringstream msg;
+    msg << "the solution diverged at step " << step_ << ", t = " << t_ << " s: fluid particle " << p_.id[i]
+        << " has a non-finite value (x = " << p_.x[i].transpose() << ", v = " << p_.v[i].transpose()
+        << ", p = " << p_.p[i] << ")";
+    throw DivergenceError(msg.str());
   }
   return report_;
 }

@@ -93,7 +93,26 @@ class Simulation {
 
   /// Body force per unit mass on a fluid particle at x with velocity v at time t:
   /// gravity, plus the fictitious forces in a turning frame.
-  [[nodiscard]] Vec<D> body_force(const Vec<D>& x, const Vec<D>& v, Real t) const;
+  [[nodiscard]] Vec<D> body_force(const Vec<D>& x, const Vec<D>& v, Real t) const {
+    return frame_at(t).body_force(x, v);
+  }
+  /// The parts of the body force that depend on time alone, for a loop over particles:
+  /// the frame's angle, rate and acceleration once, not once per particle.
+  struct FrameAt {
+    Vec<D> gravity;  ///< in the solving frame
+    Vec<D> centre;
+    Real w = 0.0, dw = 0.0;
+    bool centrifugal = false, coriolis = false, euler = false;
+    [[nodiscard]] Vec<D> body_force(const Vec<D>& x, const Vec<D>& v) const {
+      Vec<D> a = gravity;
+      const Vec<D> r = x - centre;
+      if (centrifugal) a += w * w * r;                              // -Omega x (Omega x r)
+      if (coriolis) a += 2.0 * w * Vec<D>(v.y(), -v.x());           // -2 Omega x v
+      if (euler) a -= dw * Vec<D>(-r.y(), r.x());                   // -dOmega/dt x r
+      return a;
+    }
+  };
+  [[nodiscard]] FrameAt frame_at(Real t) const;
   /// The pressure force and viscous force (per unit depth in 2D) that the fluid
   /// exerts on one body, and the torque about `centre` (z component): the pair forces
   /// of the last step, on its pair geometry, with the present pressure and velocities
