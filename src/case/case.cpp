@@ -166,6 +166,10 @@ io::Schema make_schema() {
   s.add(word("discretisation.kernel", "cubic-spline", {"cubic-spline", "wendland-c2"},
              "smoothing kernel: the cubic spline of Shao & Lo (2003), or Wendland C2"));
   s.add(integer("discretisation.dummy_layers", 4, "layers of dummy particles outside each wall", 1, 8));
+  s.add(real("discretisation.neighbour_skin", "0",
+             "Verlet skin of the neighbour search [spacings]: candidates within 2h + skin are kept until a particle "
+             "has moved half of it, and each step keeps those within 2h (for slow flows); 0 = a cell search every step",
+             0.0, 2.0));
 
   s.add(word("pressure.source", "divergence-free", {"divergence-free", "density-invariant"},
              "source of the pressure Poisson equation (Eq. 5): the paper's divergence-free form, or Shao & Lo's"));
@@ -287,6 +291,7 @@ CaseSetup build_case(const io::Parameters& p) {
   s.gravity = Vec2(p.reals("fluid.gravity")[0], p.reals("fluid.gravity")[1]);
   s.dx = p.real("discretisation.spacing");
   s.h_over_dx = p.real("discretisation.smoothing_ratio");
+  s.neighbour_skin = p.real("discretisation.neighbour_skin");
   s.kernel = kernel_from_name(p.string("discretisation.kernel"));
   const int layers = static_cast<int>(p.integer("discretisation.dummy_layers"));
   s.source = p.string("pressure.source") == "density-invariant" ? SourceTerm::density_invariant

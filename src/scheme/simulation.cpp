@@ -161,11 +161,63 @@ void Simulation<D>::move_boundaries(Real t) {
 }
 
 template <int D>
+void Simulation<D>::find_neighbors() {
+  const Real support = s_.h() * 2.0;
+  if (!(s_.neighbour_skin > 0.0)) {
+    cells_.build(p_.x, support, s_.periodic);
+    // Boundary particles get only their fluid neighbours: no equation of the scheme
+    // couples two boundary particles, and this halves the pairs.
+    cells_.neighbors(p_.x, nl_, &is_fluid_);
+    return;
+  }
+  const Real skin = s_.neighbour_skin * s_.dx;
+  const auto n = static_cast<std::int64_t>(p_.size());
+  // A pair closer than 2h now was within 2h + skin when the list was built if no particle
+  // has since moved by half the skin or more.
+  bool rebuild = verlet_.particles() != p_.size() || x_verlet_.size() != p_.size();
+  if (!rebuild) {
+    Real moved = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved)
+    for (std::int64_t i = 0; i < n; ++i) moved = std::max(moved, s_.periodic.nearest(p_.x[i] - x_verlet_[i]).norm());
+    rebuild = 2.0 * moved >= skin;
+  }
+  if (rebuild) {
+    cells_.build(p_.x, support + skin, s_.periodic);
+    cells_.neighbors(p_.x, verlet_, &is_fluid_);
+    x_verlet_ = p_.x;
+    ++verlet_builds_;
+  }
+  // The pairs within 2h, in the Verlet list's order: those of particle i go to the front
+  // of its own stretch of the Verlet list, which is then closed up.
+  const Real r2 = support * support;
+  const bool wrap = s_.periodic.any();
+  nl_.offsets.resize(static_cast<std::size_t>(n) + 1);
+  nl_.indices.resize(verlet_.indices.size());
+  verlet_keep_.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec<D> xi = p_.x[i];
+    auto w = verlet_.begin(i);
+    for (auto e = verlet_.begin(i); e < verlet_.end(i); ++e) {
+      const std::int32_t j = verlet_.indices[e];
+      const Vec<D> d = wrap ? s_.periodic.nearest(xi - p_.x[j]) : Vec<D>(xi - p_.x[j]);
+      nl_.indices[w] = j;
+      w += d.squaredNorm() < r2;
+    }
+    verlet_keep_[i] = w - verlet_.begin(i);
+  }
+  nl_.offsets[0] = 0;
+  for (std::int64_t i = 0; i < n; ++i) nl_.offsets[i + 1] = nl_.offsets[i] + verlet_keep_[i];
+  // Closing up moves each stretch toward the front, never past its own start: in order.
+  for (std::int64_t i = 0; i < n; ++i)
+    if (nl_.offsets[i] != verlet_.begin(i))
+      std::copy_n(nl_.indices.begin() + verlet_.begin(i), verlet_keep_[i], nl_.indices.begin() + nl_.offsets[i]);
+  nl_.indices.resize(static_cast<std::size_t>(nl_.offsets[n]));
+}
+
+template <int D>
 void Simulation<D>::update_neighbors() {
-  cells_.build(p_.x, s_.h() * 2.0, s_.periodic);
-  // Boundary particles get only their fluid neighbours: no equation of the scheme
-  // couples two boundary particles, and this halves the pairs.
-  cells_.neighbors(p_.x, nl_, &is_fluid_);
+  find_neighbors();
   // The kernel of every pair once; the stages up to the correction read it.
   std::visit([&](const auto& k) { compute_pairs<D>(k, p_.x, nl_, s_.periodic, pc_); }, kernel_);
   if (s_.viscous_wall == ViscousWall::extrapolated) {

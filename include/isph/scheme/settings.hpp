@@ -71,6 +71,10 @@ struct SchemeSettings {
   Vec2 gravity{0.0, -9.81};  ///< in the inertial frame [m/s^2]
   Real dx = 0.001;      ///< particle spacing [m]
   Real h_over_dx = 1.3;
+  /// Verlet skin of the neighbour search, in spacings: the candidates within 2h + skin
+  /// are found once and kept while no particle has moved half the skin; each step keeps
+  /// those within 2h. 0 = a fresh cell search every step.
+  Real neighbour_skin = 0.0;
   KernelType kernel = KernelType::cubic_spline;
   SourceTerm source = SourceTerm::divergence_free;
   OperatorDensity operator_density = OperatorDensity::reference;

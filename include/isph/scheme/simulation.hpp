@@ -80,6 +80,8 @@ class Simulation {
   [[nodiscard]] const SchemeSettings& settings() const { return s_; }
   [[nodiscard]] const NeighborList& neighbor_list() const { return nl_; }
   [[nodiscard]] const PairCache<D>& pairs() const { return pc_; }
+  /// Searches done for the Verlet list so far (settings.neighbour_skin > 0).
+  [[nodiscard]] std::int64_t verlet_builds() const { return verlet_builds_; }
   [[nodiscard]] const StageTimes& stage_times() const { return times_; }
   [[nodiscard]] const StepReport& last_report() const { return report_; }
   /// The last pressure system: matrix, right-hand side, and the particle of each row.
@@ -149,6 +151,8 @@ class Simulation {
   void add_transpose_traction(int body, const Vec<D>& centre, Load& load) const;
   /// Makes the pressure system of a domain without free surface (closed_) solvable (settings.closed_domain).
   void fix_closed_domain();
+  /// nl_ for the present positions: a cell search, or the Verlet list filtered to 2h.
+  void find_neighbors();
 
   Particles<D> p_;
   std::vector<Body> bodies_;
@@ -156,6 +160,12 @@ class Simulation {
   AnyKernel<D> kernel_;
   CellList<D> cells_;
   NeighborList nl_;
+  // The Verlet list (settings.neighbour_skin > 0): the candidates within 2h + skin and the
+  // positions they were found at; nl_ is taken from it each step.
+  NeighborList verlet_;
+  std::vector<Vec<D>> x_verlet_;
+  std::vector<std::int64_t> verlet_keep_;  ///< scratch: pairs kept per particle
+  std::int64_t verlet_builds_ = 0;         ///< searches done for the Verlet list
   PairCache<D> pc_;  ///< kernel values of the pairs of nl_, at the positions of update_neighbors()
   std::vector<Real> beta_;  ///< wall_beta of every pair of nl_ (extrapolated walls only)
   std::vector<Vec<D>> offset_;  ///< wall_offset of every pair of nl_ (extrapolated walls only)
