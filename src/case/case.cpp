@@ -166,6 +166,11 @@ io::Schema make_schema() {
   s.add(word("discretisation.kernel", "cubic-spline", {"cubic-spline", "wendland-c2"},
              "smoothing kernel: the cubic spline of Shao & Lo (2003), or Wendland C2"));
   s.add(integer("discretisation.dummy_layers", 4, "layers of dummy particles outside each wall", 1, 8));
+  s.add(integer("discretisation.reorder_interval", 50,
+                "renumber the particles along a space-filling (Morton) curve over the neighbour cells every this "
+                "many steps, so that neighbours lie near in memory; 0 = never. Not physics: only the order of sums "
+                "changes (docs/numerics.md, docs/performance.md)",
+                0, 1000000));
 
   s.add(word("pressure.source", "divergence-free", {"divergence-free", "density-invariant"},
              "source of the pressure Poisson equation (Eq. 5): the paper's divergence-free form, or Shao & Lo's"));
@@ -214,8 +219,8 @@ io::Schema make_schema() {
 
   s.add(word("pressure.closed_domain", "mean", {"mean", "pin"},
              "a domain with no free surface fixes the pressure only up to a constant: \"mean\" projects the "
-             "source onto the matrix's range and gives the fluid's pressure zero mean, \"pin\" holds the first "
-             "fluid particle at p = 0"));
+             "source onto the matrix's range and gives the fluid's pressure zero mean, \"pin\" holds the fluid "
+             "particle of the smallest id (the first of the case) at p = 0"));
 
   s.add(real("time.cfl", "0.25", "Eq. 14 velocity factor: dt <= cfl h / v_max", 0.0, 1.0, true));
   s.add(real("time.force_factor", "0.25", "Eq. 14 force factor: dt <= f sqrt(h / |F|)", 0.0, 1.0, true));
@@ -327,6 +332,7 @@ CaseSetup build_case(const io::Parameters& p) {
   s.viscous_solver.tolerance = p.real("time.viscous_tolerance");
   s.viscous_solver.max_iterations = s.solver.max_iterations;
   s.max_dt = p.real("time.max_step");
+  s.reorder_interval = static_cast<int>(p.integer("discretisation.reorder_interval"));
   c.fixed_step = p.real("time.fixed_step");
   c.fixed_step_origin = where("time.fixed_step");
   if (s.viscous_operator == ViscousOperator::monaghan && s.viscous_scheme == ViscousScheme::backward_euler)

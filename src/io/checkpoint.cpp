@@ -3,6 +3,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include "isph/core/error.hpp"
@@ -30,6 +31,8 @@ bool get(const std::string& in, std::size_t& pos, T& value) {
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+  if (c.id.size() != c.x.size() || c.v.size() != c.x.size() || c.p.size() != c.x.size())
+    throw std::invalid_argument("write_checkpoint: the particle arrays differ in length");
   std::string out(magic, sizeof magic);
   put(out, Checkpoint::format_version);
   put(out, c.time);
@@ -39,6 +42,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   out += c.resolved_case;
   put(out, static_cast<std::uint64_t>(c.x.size()));
   for (std::size_t i = 0; i < c.x.size(); ++i) {
+    put(out, c.id[i]);
     put(out, c.x[i].x());
     put(out, c.x[i].y());
     put(out, c.v[i].x());
@@ -72,12 +76,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   if (!get(in, pos, n)) throw bad("truncated header");
   if (n != expected_particles)
     throw bad("holds " + std::to_string(n) + " particles, the case has " + std::to_string(expected_particles));
-  if (in.size() - pos != n * 5 * sizeof(double)) throw bad("truncated or oversized particle data");
+  if (in.size() - pos != n * (sizeof(std::int64_t) + 5 * sizeof(double)))
+    throw bad("truncated or oversized particle data");
+  c.id.resize(n);
   c.x.resize(n);
   c.v.resize(n);
   c.p.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     double a = 0.0, b = 0.0, u = 0.0, w = 0.0, q = 0.0;
+    get(in, pos, c.id[i]);
     get(in, pos, a);
     get(in, pos, b);
     get(in, pos, u);

@@ -190,6 +190,36 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
 }
 
 template <int D>
+void CellList<D>::space_filling_order(std::vector<std::int32_t>& out) const {
+  // The Morton key of a cell interleaves the bits of its grid coordinates (x in the
+  // lowest bit): cells close on the curve are close in space, at every scale. Only the
+  // non-empty cells are sorted; their keys differ, so the order is unique. A coordinate
+  // wider than 64 / D bits (not reached in 2D) loses its high bits; the cell index then
+  // breaks the tie, and the order is still a pure function of the binning.
+  constexpr int bits = 64 / D;
+  const std::size_t cells_n = cell_start_.empty() ? 0 : cell_start_.size() - 1;
+  auto& curve = curve_;
+  curve.clear();
+  for (std::size_t c = 0; c < cells_n; ++c) {
+    if (cell_start_[c] == cell_start_[c + 1]) continue;
+    auto rest = static_cast<std::int64_t>(c);
+    std::uint64_t key = 0;
+    for (int d = 0; d < D; ++d) {
+      const auto k = static_cast<std::uint64_t>(rest % dims_[d]);
+      rest /= dims_[d];
+      for (int b = 0; b < bits; ++b) key |= ((k >> b) & 1u) << (b * D + d);
+    }
+    curve.emplace_back(key, static_cast<std::int64_t>(c));
+  }
+  std::sort(curve.begin(), curve.end());
+  out.clear();
+  out.reserve(sorted_.size());
+  for (const auto& [key, c] : curve)
+    out.insert(out.end(), sorted_.begin() + cell_start_[static_cast<std::size_t>(c)],
+               sorted_.begin() + cell_start_[static_cast<std::size_t>(c) + 1]);
+}
+
+template <int D>
 void brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius, NeighborList& out,
                            const Periodicity<D>& periodic) {
   const std::size_t n = x.size();

@@ -47,7 +47,9 @@ Snapshot take_snapshot(const Simulation<2>& sim, const CaseSetup& c, bool rotati
   s.fluid.alpha = alpha;
   s.fluid.lab_angle = th;
   const auto& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // In id order: the simulation renumbers its particles now and then
+  // (Simulation::reorder_particles); the snapshot's lists stay in one order.
+  for (const std::size_t i : p.by_id()) {
     if (p.kind[i] == Kind::dummy) s.boundary_lab.push_back(rotating ? rotate(p.x[i], th) : p.x[i]);
     if (p.kind[i] != Kind::fluid) continue;
     if (rotating) {

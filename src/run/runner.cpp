@@ -43,8 +43,12 @@ Diagnostics measure(const Particles<2>& p) {
   return d;
 }
 
+// A frame lists the particles in increasing id, whatever their order in the simulation
+// (Simulation::reorder_particles renumbers them): point k of every frame of a run is the
+// same particle, as in a run without reordering.
 void write_frame(const std::filesystem::path& file, const Particles<2>& p) {
   const std::size_t n = p.size();
+  const auto by_id = p.by_id();
   std::vector<std::array<double, 3>> pts(n);
   io::VtkRealArray vel{"velocity", 3, std::vector<double>(3 * n)};
   io::VtkRealArray speed{"speed", 1, std::vector<double>(n)};
@@ -54,18 +58,19 @@ void write_frame(const std::filesystem::path& file, const Particles<2>& p) {
   io::VtkIntArray body{"body", std::vector<std::int64_t>(n)};
   io::VtkIntArray fs{"free_surface", std::vector<std::int64_t>(n)};
   io::VtkIntArray id{"id", std::vector<std::int64_t>(n)};
-  for (std::size_t i = 0; i < n; ++i) {
-    pts[i] = {p.x[i].x(), p.x[i].y(), 0.0};
-    vel.values[3 * i] = p.v[i].x();
-    vel.values[3 * i + 1] = p.v[i].y();
-    vel.values[3 * i + 2] = 0.0;
-    speed.values[i] = p.v[i].norm();
-    pres.values[i] = p.p[i];
-    dens.values[i] = p.rho[i];
-    kind.values[i] = static_cast<std::int64_t>(p.kind[i]);
-    body.values[i] = p.body[i];
-    fs.values[i] = p.free_surface[i];
-    id.values[i] = p.id[i];
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = by_id[k];
+    pts[k] = {p.x[i].x(), p.x[i].y(), 0.0};
+    vel.values[3 * k] = p.v[i].x();
+    vel.values[3 * k + 1] = p.v[i].y();
+    vel.values[3 * k + 2] = 0.0;
+    speed.values[k] = p.v[i].norm();
+    pres.values[k] = p.p[i];
+    dens.values[k] = p.rho[i];
+    kind.values[k] = static_cast<std::int64_t>(p.kind[i]);
+    body.values[k] = p.body[i];
+    fs.values[k] = p.free_surface[i];
+    id.values[k] = p.id[i];
   }
   io::write_vtp(file, pts, {vel, speed, pres, dens}, {kind, body, fs, id});
 }
@@ -86,7 +91,9 @@ void write_picture(const std::filesystem::path& file, const Simulation<2>& sim, 
   // few cm/s, well below the default 1 m/s): the range is taken from the picture's speeds.
   else if (c.scheme.periodic.any()) spec.vmax = spec.vmin;
   spec.particle_radius = 0.5 * c.scheme.dx;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // Drawn in id order, so that where discs overlap the picture does not depend on the
+  // simulation's numbering of the particles.
+  for (const std::size_t i : p.by_id()) {
     if (p.kind[i] == Kind::wall) continue;  // the outlines draw the wall lines
     spec.points.push_back({p.x[i].x(), p.x[i].y()});
     spec.values.push_back(p.v[i].norm());
@@ -147,6 +154,13 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       throw InputError("checkpoint '" + checkpoint_path.string() +
                        "' was written by a run of another case: the case to continue must be the resolved case "
                        "of that run, unchanged (" + (opt.out_dir / "case.toml").string() + ", with no --set)");
+    // The checkpoint holds the particles in the order the run had then (with their ids):
+    // that order back first, so that the run goes on bit for bit.
+    try {
+      sim.restore_order(ck.id);
+    } catch (const std::invalid_argument&) {
+      throw InputError("checkpoint '" + checkpoint_path.string() + "': its particle ids are not those of the case");
+    }
     auto& p = sim.particles();
     p.x = ck.x;
     p.v = ck.v;
@@ -180,8 +194,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   auto last_checkpoint = Clock::now();
   Real last_frame_time = -1.0;
   auto write_checkpoint = [&]() {
-    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().x, sim.particles().v,
-                                           sim.particles().p, resolved_case});
+    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().id, sim.particles().x,
+                                           sim.particles().v, sim.particles().p, resolved_case});
     last_checkpoint = Clock::now();
   };
   // Frames at their times; a checkpoint with a frame when one is due (by simulated or
@@ -253,11 +267,15 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   };
   check_fixed_step(true);
   // The state before each step, written as the last good state if the step fails.
+  // The step may renumber the particles (Simulation::reorder_particles): the ids of the
+  // good state put its order back before its values.
   std::vector<Vec2> good_x, good_v;
   std::vector<Real> good_p;
+  std::vector<std::int64_t> good_id;
   Real good_t = sim.time();
   std::int64_t good_step = sim.steps();
   auto write_last_good_state = [&]() {
+    sim.restore_order(good_id);
     sim.particles().x = good_x;
     sim.particles().v = good_v;
     sim.particles().p = good_p;
@@ -291,6 +309,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     good_x = sim.particles().x;
     good_v = sim.particles().v;
     good_p = sim.particles().p;
+    good_id = sim.particles().id;
     good_t = sim.time();
     good_step = sim.steps();
     StepReport r;

@@ -151,6 +151,108 @@ void Simulation<D>::move_boundaries(Real t) {
   }
 }
 
+namespace {
+
+/// a[k] = a_old[order[k]].
+template <class T>
+void gather(std::vector<T>& a, const std::vector<std::int32_t>& order) {
+  if (a.size() != order.size()) return;  // scratch not sized yet: nothing to carry
+  std::vector<T> b(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) b[k] = a[static_cast<std::size_t>(order[k])];
+  a.swap(b);
+}
+
+}  // namespace
+
+template <int D>
+void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
+  const std::size_t n = p_.size();
+  // new_of[old] = new: every stored particle index is mapped through it.
+  std::vector<std::int32_t> new_of(n);
+  for (std::size_t k = 0; k < n; ++k) new_of[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
+  auto remap = [&](std::int32_t& j) {
+    if (j >= 0) j = new_of[static_cast<std::size_t>(j)];
+  };
+  // The particle set, field by field (particles.hpp).
+  gather(p_.x, order);
+  gather(p_.v, order);
+  gather(p_.x0, order);
+  gather(p_.m, order);
+  gather(p_.rho, order);
+  gather(p_.p, order);
+  gather(p_.kind, order);
+  gather(p_.body, order);
+  gather(p_.mirror, order);
+  for (auto& j : p_.mirror) remap(j);
+  gather(p_.free_surface, order);
+  gather(p_.id, order);
+  gather(p_.n0, order);
+  gather(p_.n, order);
+  // The scheme's per-particle arrays. Most are refilled every step before they are read;
+  // they are permuted all the same, so that no array is ever out of step with p_.
+  gather(is_fluid_, order);
+  gather(v_old_, order);
+  gather(v_star_, order);
+  gather(acc_, order);
+  gather(rho_op_, order);
+  gather(div_, order);
+  gather(is_unknown_, order);
+  gather(want_div_, order);
+  gather(unknown_of_, order);
+  // Pressure groups (CSR by particle): each wall particle keeps its dummies in the same
+  // sequence, so the sums over a group are taken in the same order as before.
+  {
+    std::vector<std::int64_t> offsets(n + 1, 0);
+    std::vector<std::int32_t> members(group_members_.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto old = static_cast<std::size_t>(order[k]);
+      auto w = offsets[k];
+      for (auto e = group_offsets_[old]; e < group_offsets_[old + 1]; ++e)
+        members[static_cast<std::size_t>(w++)] = new_of[static_cast<std::size_t>(group_members_[e])];
+      offsets[k + 1] = w;
+    }
+    group_offsets_.swap(offsets);
+    group_members_.swap(members);
+  }
+  // Wall particles between dummy columns: the same list, in the same sequence, renumbered.
+  for (auto& j : between_walls_) remap(j);
+  for (auto& j : between_sources_) remap(j);
+  // The neighbour list and its pair data refer to the old numbering: update_neighbors()
+  // rebuilds them (advance() calls it right after the reorder; restore_order() drops them).
+}
+
+template <int D>
+void Simulation<D>::reorder_particles() {
+  cells_.build(p_.x, s_.h() * 2.0, s_.periodic);
+  cells_.space_filling_order(order_);
+  bool identity = true;
+  for (std::size_t k = 0; k < order_.size() && identity; ++k) identity = order_[k] == static_cast<std::int32_t>(k);
+  if (!identity) permute(order_);
+}
+
+template <int D>
+void Simulation<D>::restore_order(const std::vector<std::int64_t>& ids) {
+  const std::size_t n = p_.size();
+  if (ids.size() != n) throw std::invalid_argument("Simulation::restore_order: the number of ids differs");
+  std::vector<std::size_t> by_id = p_.by_id();
+  std::vector<std::int32_t> order(n);
+  std::vector<std::uint8_t> taken(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    // The present index of ids[k]: a binary search over the present ids, sorted.
+    const auto it = std::lower_bound(by_id.begin(), by_id.end(), ids[k],
+                                     [&](std::size_t i, std::int64_t v) { return p_.id[i] < v; });
+    if (it == by_id.end() || p_.id[*it] != ids[k] || taken[*it])
+      throw std::invalid_argument("Simulation::restore_order: the ids are not a permutation of the particles' ids");
+    taken[*it] = 1;
+    order[k] = static_cast<std::int32_t>(*it);
+  }
+  permute(order);
+  // The neighbour data of the old numbering goes (the positions may be a failed step's,
+  // not fit for a search); the next step rebuilds it.
+  nl_.offsets.clear();
+  nl_.indices.clear();
+}
+
 template <int D>
 void Simulation<D>::update_neighbors() {
   cells_.build(p_.x, s_.h() * 2.0, s_.periodic);
@@ -484,11 +586,16 @@ void Simulation<D>::fix_closed_domain() {
   for (Eigen::Index r = 0; r < rows; ++r)
     if (!row_isolated_[r]) b_[r] -= mean;
   if (s_.closed_domain != ClosedDomain::pin) return;
-  // Pin: the first fluid unknown becomes p = 0; its column is dropped from the other
-  // rows so that the matrix stays symmetric (CG needs it).
+  // Pin: the fluid unknown of the smallest id becomes p = 0 (by id, not by index, which
+  // reorder_particles changes); its column is dropped from the other rows so that the
+  // matrix stays symmetric (CG needs it).
   int pin = -1;
-  for (std::size_t i = 0; i < p_.size() && pin < 0; ++i)
-    if (is_fluid_[i] && is_unknown_[i] && !row_isolated_[unknown_of_[i]]) pin = unknown_of_[i];
+  std::int64_t pin_id = std::numeric_limits<std::int64_t>::max();
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (is_fluid_[i] && is_unknown_[i] && !row_isolated_[unknown_of_[i]] && p_.id[i] < pin_id) {
+      pin = unknown_of_[i];
+      pin_id = p_.id[i];
+    }
   if (pin < 0) return;
   for (Eigen::Index r = 0; r < rows; ++r) {
     for (linalg::SparseMatrix::InnerIterator it(A_, r); it; ++it) {
@@ -634,6 +741,10 @@ StepReport Simulation<D>::advance(Real dt) {
   }
   {
     StageTimer timer(times_.neighbors);
+    // The cell list is rebuilt every step; every reorder_interval steps the particles
+    // are first renumbered along the cells' space-filling curve (not physics: only the
+    // order of sums changes), so that the neighbour loops read memory nearly in sequence.
+    if (s_.reorder_interval > 0 && step_ % s_.reorder_interval == 0) reorder_particles();
     update_neighbors();
   }
   {
@@ -665,6 +776,7 @@ StepReport Simulation<D>::advance(Real dt) {
 template <int D>
 typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>& centre) const {
   const std::size_t n = p_.size();
+  if (nl_.particles() != n) return {};  // no neighbour list of the present numbering (before a step)
   std::vector<Vec<D>> f(n, Vec<D>::Zero());
   std::vector<Real> tq(n, 0.0), tqv(n, 0.0);
   std::visit(

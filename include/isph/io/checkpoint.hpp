@@ -3,6 +3,9 @@
 // velocities and pressures, the time, the step and the frame counter), in a small
 // versioned binary format, written atomically. Boundary particles are stored too,
 // although their motion laws would give them back: the file is then a complete picture.
+// The particles are stored in the simulation's present order with their ids: a run
+// renumbers its particles now and then (Simulation::reorder_particles), and continuing
+// bit for bit needs that order back (Simulation::restore_order).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -13,10 +16,11 @@
 namespace isph::io {
 
 struct Checkpoint {
-  static constexpr std::uint32_t format_version = 2;
+  static constexpr std::uint32_t format_version = 3;
   double time = 0.0;
   std::int64_t step = 0;
   std::int64_t frame = 0;  ///< number of the next frame file
+  std::vector<std::int64_t> id;  ///< the particles' ids, in the order of x, v and p
   std::vector<Vec2> x, v;
   std::vector<double> p;
   std::string resolved_case;  ///< the complete case (to_toml) the run was made with

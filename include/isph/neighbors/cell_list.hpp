@@ -4,6 +4,7 @@
 // fixed (cells in stencil order, particles in index order), so every sum over them
 // gives the same result for any number of threads.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "isph/core/types.hpp"
@@ -45,6 +46,11 @@ class CellList {
   /// order within a cell): numbering unknowns in this order makes the columns of a
   /// particle's matrix row come out nearly sorted and near each other in memory.
   [[nodiscard]] const std::vector<std::int32_t>& order() const { return sorted_; }
+  /// Every particle index once, cell by cell with the cells along a Morton (Z-order) curve
+  /// over their grid coordinates, and particles in index order within a cell (so the
+  /// result is a pure function of the binning). Renumbering particles in this order puts
+  /// the particles of neighbouring cells near each other in memory (Simulation::reorder_particles).
+  void space_filling_order(std::vector<std::int32_t>& out) const;
   [[nodiscard]] std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
 
  private:
@@ -73,6 +79,7 @@ class CellList {
   mutable std::vector<std::int64_t> subset_start_;
   mutable std::vector<std::int32_t> subset_sorted_;
   mutable std::vector<Vec<D>> subset_x_;
+  mutable std::vector<std::pair<std::uint64_t, std::int64_t>> curve_;  ///< scratch of space_filling_order()
 };
 
 /// Brute-force reference used by the tests: O(N^2), never used in a simulation.

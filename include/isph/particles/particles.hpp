@@ -1,5 +1,6 @@
 #pragma once
 // Particle storage as a structure of arrays.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,7 @@ struct Particles {
   std::vector<std::int32_t> body;    ///< body index, -1 for fluid
   std::vector<std::int32_t> mirror;  ///< dummy: the wall particle whose pressure it copies; else -1
   std::vector<std::uint8_t> free_surface;  ///< 1 if on the free surface (p = 0 Dirichlet)
-  std::vector<std::int64_t> id;      ///< stable particle id
+  std::vector<std::int64_t> id;      ///< stable particle id (the index may change: Simulation::reorder_particles)
   std::vector<Vec<D>> n0;   ///< wall particles: unit outward normal at t = 0 (zero otherwise)
   std::vector<Vec<D>> n;    ///< wall particles: the normal now
 
@@ -61,6 +62,16 @@ struct Particles {
     n0.push_back(normal);
     n.push_back(normal);
     return i;
+  }
+
+  /// The indices in increasing id: a simulation may renumber its particles
+  /// (Simulation::reorder_particles), so outputs that promise one order per particle go by id.
+  [[nodiscard]] std::vector<std::size_t> by_id() const {
+    std::vector<std::size_t> order(size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (!std::is_sorted(id.begin(), id.end()))
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+    return order;
   }
 
   [[nodiscard]] std::size_t count(Kind k) const {

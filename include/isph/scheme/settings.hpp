@@ -19,8 +19,8 @@ enum class OperatorDensity { reference, summation };
 
 /// A domain without free surface fixes the pressure only up to a constant (a pure
 /// Neumann problem). `mean`: the source is projected onto the range of the matrix and
-/// the solution's fluid-volume mean is set to zero; `pin`: the first fluid unknown is
-/// held at p = 0.
+/// the solution's fluid-volume mean is set to zero; `pin`: the fluid unknown of the smallest
+/// id is held at p = 0.
 enum class ClosedDomain { mean, pin };
 
 /// The position update after the projection: the paper's Eq. 7, r += dt (v^{n+1} + v^n)/2,
@@ -101,6 +101,10 @@ struct SchemeSettings {
   FrameSettings frame;
   /// Periodic axes of the domain (none by default).
   Periodicity<2> periodic;
+  /// Every this many steps the particles are renumbered along a space-filling curve over
+  /// the neighbour cells (Simulation::reorder_particles); 0 = never. Not physics: it
+  /// changes only the order of sums, so results agree to round-off (docs/numerics.md).
+  int reorder_interval = 50;
 
   [[nodiscard]] Real h() const { return h_over_dx * dx; }
   [[nodiscard]] Real nu() const { return mu / rho0; }

@@ -72,6 +72,18 @@ class Simulation {
   /// tensile correction; particles on the free surface are not shifted.
   void shift_particles(Real dt);
 
+  /// Renumbers the particles in the order of a Morton curve over the cells of the
+  /// neighbour search (CellList::space_filling_order; within a cell the present order
+  /// stays), so that a particle's neighbours lie near it in memory. advance() calls it
+  /// every settings.reorder_interval steps, before the neighbour search. Every
+  /// per-particle array is permuted and every stored particle index (dummy mirrors, wall
+  /// groups, the between-wall weights) remapped; the ids go along with their particles.
+  void reorder_particles();
+  /// Puts the particles in the order of `ids` (a permutation of the present ids), as a
+  /// checkpoint or a saved state recorded it. Throws std::invalid_argument otherwise.
+  /// The neighbour list is dropped (until the next step; load_on_body is zero meanwhile).
+  void restore_order(const std::vector<std::int64_t>& ids);
+
   [[nodiscard]] Real time() const { return t_; }
   [[nodiscard]] std::int64_t steps() const { return step_; }
   [[nodiscard]] const Particles<D>& particles() const { return p_; }
@@ -130,6 +142,9 @@ class Simulation {
   void add_transpose_traction(int body, const Vec<D>& centre, Load& load) const;
   /// Makes the pressure system of a domain without free surface (closed_) solvable (settings.closed_domain).
   void fix_closed_domain();
+  /// Renumbers the particles: new index k is old index order[k] (a permutation).
+  void permute(const std::vector<std::int32_t>& order);
+  std::vector<std::int32_t> order_;  ///< scratch of reorder_particles()
 
   Particles<D> p_;
   std::vector<Body> bodies_;
