@@ -3,8 +3,10 @@
 // for example. The 1M runs take one iteration each (setting the tank up costs seconds).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "isph/geometry/scenes.hpp"
@@ -246,6 +248,62 @@ void Step(benchmark::State& state) {
   state.counters["iterations"] = sim.last_report().iterations;
 }
 
+// One step (CG + AMG; the unknowns go in cell order, so the pressure system depends on
+// the particles' numbering only through their order within a cell) with the particles
+// numbered in the scene's order (order 0: row by row, as the tank is filled), in a random
+// order (1: where a long run drifts without reordering, its particles mixed), in the
+// Morton order of Simulation::reorder_particles from that random one (2: within a cell
+// the random order stays), or in the Morton order from the scene's (3: what a run gets at
+// its first step). No reordering inside the timing (discretisation.reorder_interval = 0).
+// Counters: wall ms per step of the neighbour stage (search and pair cache), of the
+// pressure solve, and of the rest; the last step's solver iterations.
+void StepOrder(benchmark::State& state) {
+  const auto scene = tank(state.range(0));
+  auto s = SteppedTank::amg();
+  s.reorder_interval = 0;
+  isph::Simulation<2> sim(scene.particles, scene.bodies, s);
+  const auto which = state.range(1);
+  if (which == 1 || which == 2) {
+    std::vector<std::int64_t> ids = sim.particles().id;
+    std::mt19937_64 gen(20261214);
+    std::shuffle(ids.begin(), ids.end(), gen);
+    sim.restore_order(ids);
+  }
+  if (which >= 2) sim.reorder_particles();
+  const char* names[] = {"scene", "random", "morton (from random)", "morton (from scene)"};
+  state.SetLabel(names[which]);
+  sim.advance(dt);  // the storage allocated and touched, as in a time loop
+  const auto t0 = sim.stage_times();
+  for (auto _ : state) sim.advance(dt);
+  const auto t1 = sim.stage_times();
+  const auto steps = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(scene.particles.size()));
+  state.counters["neighbours_ms"] = 1e3 * (t1.neighbors - t0.neighbors) / steps;
+  state.counters["solve_ms"] = 1e3 * (t1.solve - t0.solve) / steps;
+  state.counters["rest_ms"] = 1e3 * ((t1.total() - t1.neighbors - t1.solve) - (t0.total() - t0.neighbors - t0.solve)) / steps;
+  state.counters["iterations"] = sim.last_report().iterations;
+}
+
+// Simulation::reorder_particles from a random order (the cell list, the Morton sort and
+// the permutation of every per-particle array): its cost next to a step's, which sets how
+// often discretisation.reorder_interval may call it.
+void Reorder(benchmark::State& state) {
+  const auto scene = tank(state.range(0));
+  auto s = glycerol();
+  s.reorder_interval = 0;
+  isph::Simulation<2> sim(scene.particles, scene.bodies, s);
+  std::vector<std::int64_t> ids = sim.particles().id;
+  std::mt19937_64 gen(20261214);
+  std::shuffle(ids.begin(), ids.end(), gen);
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim.restore_order(ids);
+    state.ResumeTiming();
+    sim.reorder_particles();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(scene.particles.size()));
+}
+
 // 10k and 100k as Google Benchmark chooses the iteration count; 1M once.
 void sizes(benchmark::internal::Benchmark* b) { b->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond); }
 void million(benchmark::internal::Benchmark* b) { b->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond); }
@@ -281,4 +339,15 @@ BENCHMARK(PressureSolve)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(Step)->Apply(sizes);
 BENCHMARK(Step)->Apply(million);
+BENCHMARK(Reorder)->Apply(sizes);
+BENCHMARK(Reorder)->Apply(million);
+BENCHMARK(StepOrder)
+    ->ArgsProduct({{10000, 100000}, {0, 1, 2, 3}})
+    ->ArgNames({"N", "order"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(StepOrder)
+    ->ArgsProduct({{1000000}, {0, 1, 2, 3}})
+    ->ArgNames({"N", "order"})
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
