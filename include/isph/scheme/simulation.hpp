@@ -72,6 +72,18 @@ class Simulation {
   /// tensile correction; particles on the free surface are not shifted.
   void shift_particles(Real dt);
 
+  /// Renumbers the particles in the order of a Morton curve over the cells of the
+  /// neighbour search (CellList::space_filling_order; within a cell the present order
+  /// stays), so that a particle's neighbours lie near it in memory. advance() calls it
+  /// every settings.reorder_interval steps, before the neighbour search. Every
+  /// per-particle array is permuted and every stored particle index (dummy mirrors, wall
+  /// groups, the between-wall weights) remapped; the ids go along with their particles.
+  void reorder_particles();
+  /// Puts the particles in the order of `ids` (a permutation of the present ids), as a
+  /// checkpoint or a saved state recorded it. Throws std::invalid_argument otherwise.
+  /// The neighbour list is dropped (until the next step; load_on_body is zero meanwhile).
+  void restore_order(const std::vector<std::int64_t>& ids);
+
   [[nodiscard]] Real time() const { return t_; }
   [[nodiscard]] std::int64_t steps() const { return step_; }
   [[nodiscard]] const Particles<D>& particles() const { return p_; }
@@ -82,6 +94,14 @@ class Simulation {
   [[nodiscard]] const PairCache<D>& pairs() const { return pc_; }
   /// Searches done for the Verlet list so far (settings.neighbour_skin > 0).
   [[nodiscard]] std::int64_t verlet_builds() const { return verlet_builds_; }
+  /// The positions the Verlet list was last built at (empty without one), for a checkpoint.
+  [[nodiscard]] const std::vector<Vec<D>>& verlet_positions() const { return x_verlet_; }
+  /// A restart: the next neighbour search builds the Verlet list at these positions (a
+  /// checkpoint's), the list the run that wrote it had; empty: none, a fresh one.
+  void restore_verlet(const std::vector<Vec<D>>& x) {
+    x_verlet_ = x;
+    verlet_from_saved_ = !x.empty();
+  }
   [[nodiscard]] const StageTimes& stage_times() const { return times_; }
   [[nodiscard]] const StepReport& last_report() const { return report_; }
   /// The last pressure system: matrix, right-hand side, and the particle of each row.
@@ -153,6 +173,9 @@ class Simulation {
   void fix_closed_domain();
   /// nl_ for the present positions: a cell search, or the Verlet list filtered to 2h.
   void find_neighbors();
+  /// Renumbers the particles: new index k is old index order[k] (a permutation).
+  void permute(const std::vector<std::int32_t>& order);
+  std::vector<std::int32_t> order_;  ///< scratch of reorder_particles()
 
   Particles<D> p_;
   std::vector<Body> bodies_;
@@ -166,6 +189,7 @@ class Simulation {
   std::vector<Vec<D>> x_verlet_;
   std::vector<std::int64_t> verlet_keep_;  ///< scratch: pairs kept per particle
   std::int64_t verlet_builds_ = 0;         ///< searches done for the Verlet list
+  bool verlet_from_saved_ = false;         ///< build the next list at x_verlet_ (restore_verlet)
   PairCache<D> pc_;  ///< kernel values of the pairs of nl_, at the positions of update_neighbors()
   std::vector<Real> beta_;  ///< wall_beta of every pair of nl_ (extrapolated walls only)
   std::vector<Vec<D>> offset_;  ///< wall_offset of every pair of nl_ (extrapolated walls only)
