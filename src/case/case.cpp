@@ -222,6 +222,10 @@ io::Schema make_schema() {
   s.add(real("time.viscous_factor", "0.125",
              "viscous limit (Morris 1997): dt <= v h^2 / nu; with the implicit viscous step there is none", 0.0, 0.5,
              true));
+  s.add(real("time.pressure_factor", "0.5",
+             "pressure limit: dt <= f h / sqrt(p_max / rho), the oscillation that the pressure drives through "
+             "Eq. 10 at the particle scale (stable below f = 1.66, docs/numerics.md); 0 = none, Eq. 14 alone",
+             0.0, 1.5));
   s.add(word("time.viscous_scheme", "explicit", {"explicit", "implicit"},
              "viscous term of the prediction (Eq. 4, 12): the paper's explicit step, limited by "
              "time.viscous_factor, or backward Euler (conjugate gradients), with no viscous limit on the stable "
@@ -322,6 +326,7 @@ CaseSetup build_case(const io::Parameters& p) {
   s.cfl = p.real("time.cfl");
   s.force_factor = p.real("time.force_factor");
   s.viscous_factor = p.real("time.viscous_factor");
+  s.pressure_factor = p.real("time.pressure_factor");
   s.viscous_scheme =
       p.string("time.viscous_scheme") == "implicit" ? ViscousScheme::backward_euler : ViscousScheme::forward_euler;
   s.viscous_solver.tolerance = p.real("time.viscous_tolerance");

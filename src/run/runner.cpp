@@ -237,7 +237,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   auto check_fixed_step = [&](bool at_start) {
     if (!(c.fixed_step > 0.0)) return;
     const auto l = sim.time_step_limits();
-    const Real limit = std::min({c.scheme.max_dt, l[0], l[1], l[2]});
+    const Real limit = std::min({c.scheme.max_dt, l[0], l[1], l[2], l[3]});
     if (c.fixed_step <= limit * (1.0 + 1e-12)) return;
     std::ostringstream msg;
     msg << c.fixed_step_origin << " = " << c.fixed_step << " s is above the stability limit " << limit
@@ -245,7 +245,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
         << (c.scheme.viscous_scheme == ViscousScheme::backward_euler
                 ? std::string("no viscous term (implicit)")
                 : "viscous term 0.125 h^2/nu: " + std::to_string(l[2]) + " s")
-        << ", time.max_step: " << c.scheme.max_dt << " s)";
+        << ", pressure term " << c.scheme.pressure_factor << " h/sqrt(p_max/rho): " << l[3]
+        << " s, time.max_step: " << c.scheme.max_dt << " s)";
     if (at_start) throw InputError(msg.str());
     msg << " at t = " << sim.time() << " s";
     save_state();  // the state now is the last good one
@@ -280,8 +281,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       msg << "the run is blowing up: at step " << sim.steps() << ", t = " << sim.time()
           << " s, the stable time step has fallen to " << dt_stable << " s from " << first_dt
           << " s at the start (velocity term " << l[0] << " s, force term " << l[1]
-          << " s); the state is written as the last frame and checkpoint. Try a smaller time step "
-             "(time.cfl, time.force_factor), time.position_update = \"euler\", or a finer spacing";
+          << " s, pressure term " << l[3] << " s); the state is written as the last frame and checkpoint. Try a smaller time step "
+             "(time.cfl, time.force_factor, time.pressure_factor), time.position_update = \"euler\", or a finer spacing";
       save_state();
       throw DivergenceError(msg.str());
     }

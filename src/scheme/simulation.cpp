@@ -109,24 +109,36 @@ Vec<D> Simulation<D>::body_force(const Vec<D>& x, const Vec<D>& v, Real t) const
 }
 
 template <int D>
-std::array<Real, 3> Simulation<D>::time_step_limits() const {
-  Real vmax = 0.0, fmax = 0.0;
+std::array<Real, 4> Simulation<D>::time_step_limits() const {
+  Real vmax = 0.0, fmax = 0.0, pmax = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     vmax = std::max(vmax, p_.v[i].norm());
     if (is_fluid_[i]) fmax = std::max(fmax, body_force(p_.x[i], p_.v[i], t_).norm());
+    pmax = std::max(pmax, (p_.p[i] + report_.p_background) / rho_op_[i]);
   }
   const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
   return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
           fmax > 0.0 ? s_.force_factor * std::sqrt(h / fmax) : inf,  // Eq. 14, force term
           // Morris (1997); the implicit viscous step has no such limit.
           s_.nu() > 0.0 && s_.viscous_scheme == ViscousScheme::forward_euler ? s_.viscous_factor * h * h / s_.nu()
-                                                                             : inf};
+                                                                             : inf,
+          // Eq. 10 sums (p_i + p_j) grad W_ij: under a pressure p, a particle moved by delta
+          // off its neighbours' lattice feels 2 (p / rho) sum_j V_j (grad grad W_ij) delta,
+          // a spring of frequency omega = c_p sqrt(2 K) with c_p = sqrt(p / rho) and
+          // K h^2 = 0.72 (cubic spline, h = 1.3 dx, square lattice; 2.3 for the stiffest
+          // lattice wave). The projection does not see it (it is not in Eq. 13), and the
+          // explicit update (Eq. 6, then the position update) holds only for omega dt < 2,
+          // dt < 1.66 h / c_p (Swegle et al. 1995 found this pressure term in SPH's
+          // dispersion relation). p ~ rho g H is set by the depth and not by dx, so the force
+          // term (dt ~ sqrt(h)) outgrows this limit (dt ~ h) at fine spacing: the 300k
+          // dam-break-bench blew up at dt = 3.7 h / c_p (docs/numerics.md).
+          s_.pressure_factor > 0.0 && pmax > 0.0 ? s_.pressure_factor * h / std::sqrt(pmax) : inf};
 }
 
 template <int D>
 Real Simulation<D>::stable_time_step() const {
   const auto l = time_step_limits();
-  return std::min({s_.max_dt, l[0], l[1], l[2]});
+  return std::min({s_.max_dt, l[0], l[1], l[2], l[3]});
 }
 
 template <int D>

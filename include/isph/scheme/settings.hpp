@@ -94,6 +94,9 @@ struct SchemeSettings {
   Real cfl = 0.25;            ///< Eq. 14, velocity term
   Real force_factor = 0.25;   ///< Eq. 14, body-force term
   Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu (explicit viscous step only)
+  /// dt <= factor h / sqrt(p_max / rho): the particle-scale oscillation that the pressure
+  /// drives through Eq. 10 (Simulation::time_step_limits); 0: no such limit.
+  Real pressure_factor = 0.5;
   ViscousScheme viscous_scheme = ViscousScheme::forward_euler;
   /// The implicit viscous solve: conjugate gradients + Jacobi, relative residual 1e-6.
   linalg::SolverSettings viscous_solver{linalg::SolverType::cg, linalg::Preconditioner::jacobi, 1e-6, 1000};

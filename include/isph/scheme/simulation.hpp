@@ -45,11 +45,12 @@ class Simulation {
  public:
   Simulation(Particles<D> particles, std::vector<Body> bodies, SchemeSettings settings);
 
-  /// The stable step (Eq. 14 and the viscous limit) for the present state.
+  /// The stable step (Eq. 14, the viscous and the pressure limits) for the present state.
   [[nodiscard]] Real stable_time_step() const;
-  /// The three limits of stable_time_step, for messages: {velocity, force, viscous}
-  /// (the viscous one is infinite with the implicit viscous step).
-  [[nodiscard]] std::array<Real, 3> time_step_limits() const;
+  /// The four limits of stable_time_step, for messages: {velocity, force, viscous,
+  /// pressure} (the viscous one is infinite with the implicit viscous step, the pressure
+  /// one before the first solve, where p = 0, and with time.pressure_factor = 0).
+  [[nodiscard]] std::array<Real, 4> time_step_limits() const;
 
   /// Advances the state by dt. Throws DivergenceError on NaN or Inf.
   StepReport advance(Real dt);

@@ -1,0 +1,105 @@
+// A deep column of water at rest at fine spacing: the time-step limit that the pressure
+// sets through Eq. 10 (time.pressure_factor, Simulation::time_step_limits). The column is
+// 20 dx wide and 200 dx deep at dx = 2.5 mm (dam-break-bench at about 320k particles has
+// 2.6 mm), so p = rho g H = 4.9 kPa and c_p = sqrt(p / rho) = 2.2 m/s, while Eq. 14 alone
+// gives the step 0.25 sqrt(h / g) = 4.6 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a
+// particle moved off its neighbours' lattice oscillates with growing amplitude. Measured
+// without the limit: the bottom row is thrown about at step 2 (0.30 m/s), and at step 3 a
+// particle has left the tank through the bottom-left corner, at (-0.0013, -0.041) m (the
+// 300k dam-break-bench run lost one there too, at (-0.0017, -0.038) m).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "isph/case/case.hpp"
+#include "isph/core/error.hpp"
+#include "isph/run/runner.hpp"
+
+using namespace isph;
+
+namespace {
+
+constexpr Real dx = 0.0025, width = 0.05, depth = 0.5, g = 9.81, rho0 = 1000.0;
+
+io::Parameters column(const std::string& pressure_factor) {
+  return load_case("dam-break-bench",
+                   {"discretisation.spacing=" + std::to_string(dx), "rectangular_tank.width=" + std::to_string(width),
+                    "rectangular_tank.height=0.6", "rectangular_tank.fill_width=" + std::to_string(width),
+                    "rectangular_tank.fill_height=" + std::to_string(depth), "output.pictures=false",
+                    "time.pressure_factor=" + pressure_factor});
+}
+
+struct Record {
+  Real vmax = 0.0;        ///< largest fluid speed over the run [m/s]
+  Real pmax_last = 0.0;   ///< largest fluid pressure after the last step [Pa]
+  Real dt_min = 1e30, dt_max = 0.0;  ///< over the steps after the first [s]
+  bool outside = false;   ///< a fluid particle left the tank (seen after a step)
+  std::string stopped;    ///< why the run stopped early (a particle lost, a collapsing step), if it did
+  std::int64_t steps = 0;
+};
+
+Record run_column(const std::string& pressure_factor, int steps) {
+  const auto params = column(pressure_factor);
+  const auto setup = build_case(params);
+  RunOptions opt;
+  opt.progress = false;
+  opt.max_steps = steps;
+  Record rec;
+  opt.on_step = [&](const Simulation<2>& sim, const CaseSetup& c) {
+    const auto& p = sim.particles();
+    rec.pmax_last = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != Kind::fluid) continue;
+      rec.vmax = std::max(rec.vmax, p.v[i].norm());
+      rec.pmax_last = std::max(rec.pmax_last, p.p[i]);
+      rec.outside = rec.outside || !c.scene.container.contains(p.x[i], sim.time());
+    }
+    if (sim.steps() > 1) {
+      rec.dt_min = std::min(rec.dt_min, sim.last_report().dt);
+      rec.dt_max = std::max(rec.dt_max, sim.last_report().dt);
+    }
+    rec.steps = sim.steps();
+  };
+  try {
+    run_case(setup, params, opt);
+  } catch (const DivergenceError& e) {
+    rec.stopped = e.what();
+    std::printf("stopped: %s\n", e.what());
+  }
+  std::printf("pressure_factor %s: %lld steps, max speed %.4g m/s, last max p %.1f Pa, dt in [%.3g, %.3g] s%s\n",
+              pressure_factor.c_str(), static_cast<long long>(rec.steps), rec.vmax, rec.pmax_last, rec.dt_min,
+              rec.dt_max, rec.outside ? ", a particle left the tank" : "");
+  return rec;
+}
+
+}  // namespace
+
+// With the limit (the default 0.5 h / c_p = 0.74 ms) the column stays at rest for 30
+// steps (22 ms): measured max speed 0.047 m/s (at step 2, after the first step of 4.6 ms
+// that Eq. 14 sets from rest, before any pressure is known), the bottom pressure 4.83 kPa
+// against rho g (H - dx/2) = 4.89 kPa, the step 0.70-0.77 ms.
+TEST(PressureTimeStep, DeepColumnAtFineSpacingStaysAtRest) {
+  const auto r = run_column("0.5", 30);
+  EXPECT_EQ(r.stopped, "");
+  EXPECT_EQ(r.steps, 30);
+  EXPECT_FALSE(r.outside);
+  // At rest: well below the 0.22 m/s that free fall reaches in the 22 ms.
+  EXPECT_LT(r.vmax, 0.1);
+  // Hydrostatic at the bottom row (y = dx/2), within 3 %.
+  EXPECT_NEAR(r.pmax_last, rho0 * g * (depth - 0.5 * dx), 0.03 * rho0 * g * depth);
+  // The step is the pressure limit 0.5 h / c_p and stays there (no collapse).
+  const Real limit = 0.5 * 1.3 * dx / std::sqrt(g * depth);
+  EXPECT_GT(r.dt_min, 0.8 * limit);
+  EXPECT_LT(r.dt_max, 1.2 * limit);
+}
+
+// The same column under Eq. 14 alone (the scheme before the limit) is the failure the
+// limit is there for: if this ever stays at rest, the test above no longer tests it.
+TEST(PressureTimeStep, WithoutTheLimitTheColumnBlowsUp) {
+  const auto r = run_column("0", 30);
+  EXPECT_TRUE(!r.stopped.empty() || r.outside || r.vmax > 1.0);
+}
