@@ -25,12 +25,15 @@ namespace {
 
 constexpr Real dx = 0.0025, width = 0.05, depth = 0.5, g = 9.81, rho0 = 1000.0;
 
+/// dam-break-bench (water, the Euler position update, shifting, time.pressure_factor = 0.5)
+/// with the column filling a narrow tank; pressure_factor empty: the case's own.
 io::Parameters column(const std::string& pressure_factor) {
-  return load_case("dam-break-bench",
-                   {"discretisation.spacing=" + std::to_string(dx), "rectangular_tank.width=" + std::to_string(width),
-                    "rectangular_tank.height=0.6", "rectangular_tank.fill_width=" + std::to_string(width),
-                    "rectangular_tank.fill_height=" + std::to_string(depth), "output.pictures=false",
-                    "time.pressure_factor=" + pressure_factor});
+  std::vector<std::string> sets = {"discretisation.spacing=" + std::to_string(dx),
+                                   "rectangular_tank.width=" + std::to_string(width), "rectangular_tank.height=0.6",
+                                   "rectangular_tank.fill_width=" + std::to_string(width),
+                                   "rectangular_tank.fill_height=" + std::to_string(depth), "output.pictures=false"};
+  if (!pressure_factor.empty()) sets.push_back("time.pressure_factor=" + pressure_factor);
+  return load_case("dam-break-bench", sets);
 }
 
 struct Record {
@@ -71,19 +74,20 @@ Record run_column(const std::string& pressure_factor, int steps) {
     std::printf("stopped: %s\n", e.what());
   }
   std::printf("pressure_factor %s: %lld steps, max speed %.4g m/s, last max p %.1f Pa, dt in [%.3g, %.3g] s%s\n",
-              pressure_factor.c_str(), static_cast<long long>(rec.steps), rec.vmax, rec.pmax_last, rec.dt_min,
+              pressure_factor.empty() ? "(the case's)" : pressure_factor.c_str(), static_cast<long long>(rec.steps), rec.vmax, rec.pmax_last, rec.dt_min,
               rec.dt_max, rec.outside ? ", a particle left the tank" : "");
   return rec;
 }
 
 }  // namespace
 
-// With the limit (the default 0.5 h / c_p = 0.74 ms) the column stays at rest for 30
+// With the limit (the case's 0.5 h / c_p = 0.74 ms) the column stays at rest for 30
 // steps (22 ms): measured max speed 0.047 m/s (at step 2, after the first step of 4.6 ms
 // that Eq. 14 sets from rest, before any pressure is known), the bottom pressure 4.83 kPa
 // against rho g (H - dx/2) = 4.89 kPa, the step 0.70-0.77 ms.
 TEST(PressureTimeStep, DeepColumnAtFineSpacingStaysAtRest) {
-  const auto r = run_column("0.5", 30);
+  EXPECT_DOUBLE_EQ(build_case(column("")).scheme.pressure_factor, 0.5);
+  const auto r = run_column("", 30);
   EXPECT_EQ(r.stopped, "");
   EXPECT_EQ(r.steps, 30);
   EXPECT_FALSE(r.outside);
@@ -97,8 +101,8 @@ TEST(PressureTimeStep, DeepColumnAtFineSpacingStaysAtRest) {
   EXPECT_LT(r.dt_max, 1.2 * limit);
 }
 
-// The same column under Eq. 14 alone (the scheme before the limit) is the failure the
-// limit is there for: if this ever stays at rest, the test above no longer tests it.
+// The same column under Eq. 14 alone (the paper's scheme, the schema's default) is the
+// failure the limit is there for: if this ever stays at rest, the test above tests nothing.
 TEST(PressureTimeStep, WithoutTheLimitTheColumnBlowsUp) {
   const auto r = run_column("0", 30);
   EXPECT_TRUE(!r.stopped.empty() || r.outside || r.vmax > 1.0);
