@@ -281,8 +281,9 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       msg << "the run is blowing up: at step " << sim.steps() << ", t = " << sim.time()
           << " s, the stable time step has fallen to " << dt_stable << " s from " << first_dt
           << " s at the start (velocity term " << l[0] << " s, force term " << l[1]
-          << " s, pressure term " << l[3] << " s); the state is written as the last frame and checkpoint. Try a smaller time step "
-             "(time.cfl, time.force_factor, time.pressure_factor), time.position_update = \"euler\", or a finer spacing";
+          << " s, pressure term " << l[3]
+          << " s); the state is written as the last frame and checkpoint. Try a smaller time step (time.cfl, "
+             "time.force_factor, time.pressure_factor), time.position_update = \"euler\", or a finer spacing";
       save_state();
       throw DivergenceError(msg.str());
     }

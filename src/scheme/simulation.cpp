@@ -127,11 +127,12 @@ std::array<Real, 4> Simulation<D>::time_step_limits() const {
           // a spring of frequency omega = c_p sqrt(2 K) with c_p = sqrt(p / rho) and
           // K h^2 = 0.72 (cubic spline, h = 1.3 dx, square lattice; 2.3 for the stiffest
           // lattice wave). The projection does not see it (it is not in Eq. 13), and the
-          // explicit update (Eq. 6, then the position update) holds only for omega dt < 2,
-          // dt < 1.66 h / c_p (Swegle et al. 1995 found this pressure term in SPH's
-          // dispersion relation). p ~ rho g H is set by the depth and not by dx, so the force
-          // term (dt ~ sqrt(h)) outgrows this limit (dt ~ h) at fine spacing: the 300k
-          // dam-break-bench blew up at dt = 3.7 h / c_p (docs/numerics.md).
+          // explicit update (Eq. 6, then the position update) holds only for omega dt < 2:
+          // dt < 1.66 h / c_p for a lone particle, 0.92 h / c_p for the stiffest wave (Swegle
+          // et al. 1995 found this pressure term in SPH's dispersion relation). p ~ rho g H is
+          // set by the depth and not by dx, so the force term (dt ~ sqrt(h)) outgrows this
+          // limit (dt ~ h) at fine spacing: the 300k dam-break-bench blew up at dt = 3.7 h / c_p
+          // (docs/numerics.md).
           s_.pressure_factor > 0.0 && pmax > 0.0 ? s_.pressure_factor * h / std::sqrt(pmax) : inf};
 }
 

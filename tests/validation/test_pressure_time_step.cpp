@@ -1,9 +1,10 @@
 // A deep column of water at rest at fine spacing: the time-step limit that the pressure
 // sets through Eq. 10 (time.pressure_factor, Simulation::time_step_limits). The column is
-// 20 dx wide and 200 dx deep at dx = 2.5 mm (dam-break-bench at about 320k particles has
-// 2.6 mm), so p = rho g H = 4.9 kPa and c_p = sqrt(p / rho) = 2.2 m/s, while Eq. 14 alone
-// gives the step 0.25 sqrt(h / g) = 4.6 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a
-// particle moved off its neighbours' lattice oscillates with growing amplitude. Measured
+// 20 dx wide and 200 dx deep at dx = 2.5 mm (dam-break-bench at 300k particles has 2.58
+// mm), so p = rho g H = 4.9 kPa and c_p = sqrt(p / rho) = 2.2 m/s, while Eq. 14 alone gives
+// the step 0.25 sqrt(h / g) = 4.6 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a lone
+// particle moved off its neighbours' lattice oscillates with growing amplitude (0.92 h / c_p
+// for the stiffest lattice wave; docs/numerics.md). Measured
 // without the limit: the bottom row is thrown about at step 2 (0.30 m/s), and at step 3 a
 // particle has left the tank through the bottom-left corner, at (-0.0013, -0.041) m (the
 // 300k dam-break-bench run lost one there too, at (-0.0017, -0.038) m).
@@ -74,8 +75,8 @@ Record run_column(const std::string& pressure_factor, int steps) {
     std::printf("stopped: %s\n", e.what());
   }
   std::printf("pressure_factor %s: %lld steps, max speed %.4g m/s, last max p %.1f Pa, dt in [%.3g, %.3g] s%s\n",
-              pressure_factor.empty() ? "(the case's)" : pressure_factor.c_str(), static_cast<long long>(rec.steps), rec.vmax, rec.pmax_last, rec.dt_min,
-              rec.dt_max, rec.outside ? ", a particle left the tank" : "");
+              pressure_factor.empty() ? "(the case's)" : pressure_factor.c_str(), static_cast<long long>(rec.steps),
+              rec.vmax, rec.pmax_last, rec.dt_min, rec.dt_max, rec.outside ? ", a particle left the tank" : "");
   return rec;
 }
 
