@@ -223,9 +223,9 @@ io::Schema make_schema() {
              "viscous limit (Morris 1997): dt <= v h^2 / nu; with the implicit viscous step there is none", 0.0, 0.5,
              true));
   s.add(real("time.pressure_factor", "0.0",
-             "pressure limit: dt <= f h / sqrt(p_max / rho), p_max the largest pressure of the last step, for the "
-             "particle-scale oscillation that the pressure drives through Eq. 10 (deep water at fine spacing "
-             "blows up without it; 0.5 measured clean, 1.0 noisy; docs/numerics.md); 0 = none, the paper's Eq. 14",
+             "pressure limit: dt <= f h / sqrt(|F| L), |F| L the hydrostatic pressure over rho (L the fluid's "
+             "extent along the body force F), for the particle-scale oscillation that the pressure drives through "
+             "Eq. 10 (deep water at fine spacing blows up without it; docs/numerics.md); 0 = none, the paper's Eq. 14",
              0.0, 1.5));
   s.add(word("time.viscous_scheme", "explicit", {"explicit", "implicit"},
              "viscous term of the prediction (Eq. 4, 12): the paper's explicit step, limited by "

@@ -245,7 +245,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
         << (c.scheme.viscous_scheme == ViscousScheme::backward_euler
                 ? std::string("no viscous term (implicit)")
                 : "viscous term 0.125 h^2/nu: " + std::to_string(l[2]) + " s")
-        << ", pressure term " << c.scheme.pressure_factor << " h/sqrt(p_max/rho): " << l[3]
+        << ", pressure term " << c.scheme.pressure_factor << " h/sqrt(|F| L): " << l[3]
         << " s, time.max_step: " << c.scheme.max_dt << " s)";
     if (at_start) throw InputError(msg.str());
     msg << " at t = " << sim.time() << " s";

@@ -110,12 +110,27 @@ Vec<D> Simulation<D>::body_force(const Vec<D>& x, const Vec<D>& v, Real t) const
 
 template <int D>
 std::array<Real, 4> Simulation<D>::time_step_limits() const {
-  Real vmax = 0.0, fmax = 0.0, pmax = 0.0;
+  Real vmax = 0.0, fmax = 0.0;
+  Vec<D> fdir = Vec<D>::Zero();
   for (std::size_t i = 0; i < p_.size(); ++i) {
     vmax = std::max(vmax, p_.v[i].norm());
-    if (is_fluid_[i]) fmax = std::max(fmax, body_force(p_.x[i], p_.v[i], t_).norm());
-    pmax = std::max(pmax, (p_.p[i] + report_.p_background) / rho_op_[i]);
+    if (!is_fluid_[i]) continue;
+    const Vec<D> f = body_force(p_.x[i], p_.v[i], t_);
+    if (f.norm() > fmax) {
+      fmax = f.norm();
+      fdir = f / fmax;
+    }
   }
+  // The fluid's extent along the strongest body force: the depth of the hydrostatic
+  // pressure scale p / rho = |F| L of the pressure term below.
+  Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
+  if (s_.pressure_factor > 0.0 && fmax > 0.0)
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (is_fluid_[i]) {
+        lo = std::min(lo, p_.x[i].dot(fdir));
+        hi = std::max(hi, p_.x[i].dot(fdir));
+      }
+  const Real depth = hi > lo ? hi - lo : 0.0;
   const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
   return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
           fmax > 0.0 ? s_.force_factor * std::sqrt(h / fmax) : inf,  // Eq. 14, force term
@@ -131,9 +146,12 @@ std::array<Real, 4> Simulation<D>::time_step_limits() const {
           // dt < 1.66 h / c_p for a lone particle, 0.92 h / c_p for the stiffest wave (Swegle
           // et al. 1995 found this pressure term in SPH's dispersion relation). p ~ rho g H is
           // set by the depth and not by dx, so the force term (dt ~ sqrt(h)) outgrows this
-          // limit (dt ~ h) at fine spacing: the 300k dam-break-bench blew up at dt = 3.7 h / c_p
-          // (docs/numerics.md).
-          s_.pressure_factor > 0.0 && pmax > 0.0 ? s_.pressure_factor * h / std::sqrt(pmax) : inf};
+          // limit (dt ~ h) at fine spacing: the 300k dam-break-bench blew up at dt = 3.7 h / c_p.
+          // c_p is taken from the hydrostatic scale, sqrt(|F| L), not from the last solve:
+          // the solved pressure carries noise that grows as 1 / dt (a particle that joins the
+          // interior brings an O(1) divergence), and a step cut by it raised it further
+          // (dam-break-bench at 20k: -1.0 to +0.43 MPa at t = 0.43 s; docs/numerics.md).
+          s_.pressure_factor > 0.0 && depth > 0.0 ? s_.pressure_factor * h / std::sqrt(fmax * depth) : inf};
 }
 
 template <int D>

@@ -2,7 +2,7 @@
 // sets through Eq. 10 (time.pressure_factor, Simulation::time_step_limits). The column is
 // 20 dx wide and 200 dx deep at dx = 2.5 mm (dam-break-bench at 300k particles has 2.58
 // mm), so p = rho g H = 4.9 kPa and c_p = sqrt(p / rho) = 2.2 m/s, while Eq. 14 alone gives
-// the step 0.25 sqrt(h / g) = 4.6 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a lone
+// the step 0.25 sqrt(h / g) = 4.55 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a lone
 // particle moved off its neighbours' lattice oscillates with growing amplitude (0.92 h / c_p
 // for the stiffest lattice wave; docs/numerics.md). Measured
 // without the limit: the bottom row is thrown about at step 2 (0.30 m/s), and at step 3 a
@@ -82,24 +82,23 @@ Record run_column(const std::string& pressure_factor, int steps) {
 
 }  // namespace
 
-// With the limit (the case's 0.5 h / c_p = 0.74 ms) the column stays at rest for 30
-// steps (22 ms): measured max speed 0.047 m/s (at step 2, after the first step of 4.6 ms
-// that Eq. 14 sets from rest, before any pressure is known), the bottom pressure 4.83 kPa
-// against rho g (H - dx/2) = 4.89 kPa, the step 0.70-0.77 ms.
+// With the limit (the case's 0.5 h / sqrt(g L), L = 199 dx the extent of the particles:
+// 0.735 ms) the column stays at rest for 30 steps (22 ms): measured max speed 0.0060 m/s,
+// the bottom pressure 4.83 kPa against rho g (H - dx/2) = 4.89 kPa.
 TEST(PressureTimeStep, DeepColumnAtFineSpacingStaysAtRest) {
   EXPECT_DOUBLE_EQ(build_case(column("")).scheme.pressure_factor, 0.5);
   const auto r = run_column("", 30);
   EXPECT_EQ(r.stopped, "");
   EXPECT_EQ(r.steps, 30);
   EXPECT_FALSE(r.outside);
-  // At rest: well below the 0.22 m/s that free fall reaches in the 22 ms.
-  EXPECT_LT(r.vmax, 0.1);
+  // At rest: below a tenth of the 0.22 m/s that free fall reaches in the 22 ms.
+  EXPECT_LT(r.vmax, 0.022);
   // Hydrostatic at the bottom row (y = dx/2), within 3 %.
   EXPECT_NEAR(r.pmax_last, rho0 * g * (depth - 0.5 * dx), 0.03 * rho0 * g * depth);
-  // The step is the pressure limit 0.5 h / c_p and stays there (no collapse).
-  const Real limit = 0.5 * 1.3 * dx / std::sqrt(g * depth);
-  EXPECT_GT(r.dt_min, 0.8 * limit);
-  EXPECT_LT(r.dt_max, 1.2 * limit);
+  // The step is the pressure limit and stays there (no collapse).
+  const Real limit = 0.5 * 1.3 * dx / std::sqrt(g * (depth - dx));
+  EXPECT_NEAR(r.dt_min, limit, 1e-3 * limit);
+  EXPECT_NEAR(r.dt_max, limit, 1e-3 * limit);
 }
 
 // The same column under Eq. 14 alone (the paper's scheme, the schema's default) is the

@@ -94,9 +94,10 @@ struct SchemeSettings {
   Real cfl = 0.25;            ///< Eq. 14, velocity term
   Real force_factor = 0.25;   ///< Eq. 14, body-force term
   Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu (explicit viscous step only)
-  /// dt <= factor h / sqrt(p_max / rho): the particle-scale oscillation that the pressure
-  /// drives through Eq. 10 (Simulation::time_step_limits). 0, the paper's Eq. 14 alone, by
-  /// default; deep water at fine spacing needs it (cases/dam-break-bench sets 0.5).
+  /// dt <= factor h / sqrt(|F| L), the hydrostatic pressure scale p / rho = |F| L (L the
+  /// fluid's extent along the strongest body force F): the particle-scale oscillation that
+  /// the pressure drives through Eq. 10 (Simulation::time_step_limits). 0, the paper's Eq. 14
+  /// alone, by default; deep water at fine spacing needs it (cases/dam-break-bench sets 0.5).
   Real pressure_factor = 0.0;
   ViscousScheme viscous_scheme = ViscousScheme::forward_euler;
   /// The implicit viscous solve: conjugate gradients + Jacobi, relative residual 1e-6.
