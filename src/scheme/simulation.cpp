@@ -114,28 +114,56 @@ typename Simulation<D>::FrameAt Simulation<D>::frame_at(Real t) const {
 }
 
 template <int D>
-std::array<Real, 3> Simulation<D>::time_step_limits() const {
+std::array<Real, 4> Simulation<D>::time_step_limits() const {
   Real vmax = 0.0, fmax = 0.0;
+  Vec<D> fdir = Vec<D>::Zero();
   const FrameAt frame = frame_at(t_);
-  const auto n = static_cast<std::int64_t>(p_.size());
-  // Maxima: the same for any thread count and order.
-#pragma omp parallel for schedule(static) reduction(max : vmax, fmax)
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < p_.size(); ++i) {
     vmax = std::max(vmax, p_.v[i].norm());
-    if (is_fluid_[i]) fmax = std::max(fmax, frame.body_force(p_.x[i], p_.v[i]).norm());
+    if (!is_fluid_[i]) continue;
+    const Vec<D> f = frame.body_force(p_.x[i], p_.v[i]);
+    if (f.norm() > fmax) {
+      fmax = f.norm();
+      fdir = f / fmax;
+    }
   }
+  // The fluid's extent along the strongest body force: the depth of the hydrostatic
+  // pressure scale p / rho = |F| L of the pressure term below.
+  Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
+  if (s_.pressure_factor > 0.0 && fmax > 0.0)
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (is_fluid_[i]) {
+        lo = std::min(lo, p_.x[i].dot(fdir));
+        hi = std::max(hi, p_.x[i].dot(fdir));
+      }
+  const Real depth = hi > lo ? hi - lo : 0.0;
   const Real h = s_.h(), inf = std::numeric_limits<Real>::infinity();
   return {vmax > 0.0 ? s_.cfl * h / vmax : inf,                     // Eq. 14, CFL term
           fmax > 0.0 ? s_.force_factor * std::sqrt(h / fmax) : inf,  // Eq. 14, force term
           // Morris (1997); the implicit viscous step has no such limit.
           s_.nu() > 0.0 && s_.viscous_scheme == ViscousScheme::forward_euler ? s_.viscous_factor * h * h / s_.nu()
-                                                                             : inf};
+                                                                             : inf,
+          // Eq. 10 sums (p_i + p_j) grad W_ij: under a pressure p, a particle moved by delta
+          // off its neighbours' lattice feels 2 (p / rho) sum_j V_j (grad grad W_ij) delta,
+          // a spring of frequency omega = c_p sqrt(2 K) with c_p = sqrt(p / rho) and
+          // K h^2 = 0.72 (cubic spline, h = 1.3 dx, square lattice; 2.3 for the stiffest
+          // lattice wave). The projection does not see it (it is not in Eq. 13), and the
+          // explicit update (Eq. 6, then the position update) holds only for omega dt < 2:
+          // dt < 1.66 h / c_p for a lone particle, 0.92 h / c_p for the stiffest wave (Swegle
+          // et al. 1995 found this pressure term in SPH's dispersion relation). p ~ rho g H is
+          // set by the depth and not by dx, so the force term (dt ~ sqrt(h)) outgrows this
+          // limit (dt ~ h) at fine spacing: the 300k dam-break-bench blew up at dt = 3.7 h / c_p.
+          // c_p is taken from the hydrostatic scale, sqrt(|F| L), not from the last solve:
+          // the solved pressure carries noise that grows as 1 / dt (a particle that joins the
+          // interior brings an O(1) divergence), and a step cut by it raised it further
+          // (dam-break-bench at 20k: -1.0 to +0.43 MPa at t = 0.43 s; docs/numerics.md).
+          s_.pressure_factor > 0.0 && depth > 0.0 ? s_.pressure_factor * h / std::sqrt(fmax * depth) : inf};
 }
 
 template <int D>
 Real Simulation<D>::stable_time_step() const {
   const auto l = time_step_limits();
-  return std::min({s_.max_dt, l[0], l[1], l[2]});
+  return std::min({s_.max_dt, l[0], l[1], l[2], l[3]});
 }
 
 template <int D>
