@@ -56,9 +56,12 @@ target_include_directories(isph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 # paper's case (measured: 3.4 s against 2.6 s for the same 1830 solves); the SPH stages
 # are parallel themselves.
 target_compile_definitions(isph PUBLIC EIGEN_DONT_PARALLELIZE)
-# The library never reads errno: without this every std::sqrt of the pair loops carries a
-# test and a branch to the libm call that would set it for a negative argument.
-target_compile_options(isph PRIVATE -fno-math-errno)
+# The library never reads errno: without -fno-math-errno every std::sqrt of the pair loops
+# carries a test and a branch to the libm call that would set it for a negative argument.
+# Nor does it trap on floating-point exceptions: with -fno-trapping-math the compiler may
+# evaluate both sides of a select (1 / (r (r^2 + eta^2)) where r = 0, thrown away) and so
+# vectorise the pair-cache loop (include/isph/operators/pairs.hpp).
+target_compile_options(isph PRIVATE -fno-math-errno -fno-trapping-math)
 # isph validate reads its published reference tables from data/reference and draws its
 # plots with tools/plot_validation.py (both overridable at run time, see validate.hpp).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/validate/validate.cpp PROPERTIES COMPILE_DEFINITIONS

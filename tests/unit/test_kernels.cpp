@@ -273,3 +273,25 @@ TEST(KernelFactory, MakesTheNamedKernel) {
 }
 
 }  // namespace
+
+// The branch-free evaluation of the pair-cache loop gives eval's values bit for bit, from
+// r = 0 through both pieces to past the support (zero there).
+template <class K>
+void expect_branchless_equals_eval(const K& k) {
+  const Real h = k.h;
+  for (int s = 0; s <= 3000; ++s) {
+    const Real r = 2.5 * h * s / 3000.0;
+    const auto a = k.eval(r), b = k.eval_branchless(r);
+    ASSERT_EQ(a.w, b.w) << "r = " << r;
+    ASSERT_EQ(a.dw, b.dw) << "r = " << r;
+  }
+  EXPECT_EQ(k.eval_branchless(2.0 * h).w, 0.0);
+  EXPECT_EQ(k.eval_branchless(std::nextafter(2.0 * h, 0.0)).w, k.eval(std::nextafter(2.0 * h, 0.0)).w);
+}
+
+TEST(Kernels, BranchFreeEvaluationEqualsEval) {
+  expect_branchless_equals_eval(CubicSpline<2>(0.0013));
+  expect_branchless_equals_eval(CubicSpline<3>(0.0013));
+  expect_branchless_equals_eval(WendlandC2<2>(0.0013));
+  expect_branchless_equals_eval(WendlandC2<3>(0.0013));
+}

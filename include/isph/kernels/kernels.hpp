@@ -61,6 +61,15 @@ struct CubicSpline {
     const Real b = positive_part(1.0 - q);
     return {norm_ * (0.25 * a * a * a - b * b * b), dnorm_ * (3.0 * b * b - 0.75 * a * a)};
   }
+  /// eval without a branch (the support as a factor 0 or 1), for loops over many pairs
+  /// that the compiler turns into vector instructions; the same values as eval.
+  [[nodiscard]] KernelValue eval_branchless(Real r) const {
+    const Real in = r < support_ ? 1.0 : 0.0;
+    const Real q = r * inv_h_;
+    const Real a = positive_part(2.0 - q);
+    const Real b = positive_part(1.0 - q);
+    return {in * (norm_ * (0.25 * a * a * a - b * b * b)), in * (dnorm_ * (3.0 * b * b - 0.75 * a * a))};
+  }
 
  private:
   Real norm_;     ///< sigma_D / h^D, computed once
@@ -99,6 +108,13 @@ struct WendlandC2 {
     const Real a = positive_part(1.0 - 0.5 * q);
     const Real a3 = a * a * a;
     return {norm_ * a3 * a * (2.0 * q + 1.0), dnorm_ * (-5.0 * q) * a3};
+  }
+  [[nodiscard]] KernelValue eval_branchless(Real r) const {
+    const Real in = r < support_ ? 1.0 : 0.0;
+    const Real q = r * inv_h_;
+    const Real a = positive_part(1.0 - 0.5 * q);
+    const Real a3 = a * a * a;
+    return {in * (norm_ * a3 * a * (2.0 * q + 1.0)), in * (dnorm_ * (-5.0 * q) * a3)};
   }
 
  private:

@@ -46,20 +46,28 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
   Real* out_w = out.w.data();
   Vec<D>* out_gw = out.gw.data();
   Real* out_f = out.f.data();
+  // Two passes per particle: the separations (a gather through the neighbour indices),
+  // then the kernel of each, a loop without branches or indirection that the compiler
+  // turns into vector instructions.
+  Real* R = out_r->data();  // D reals per pair
+  Real* G = out_gw->data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     const Vec<D> xi = xp[i];
-    for (auto e = off[i]; e < off[i + 1]; ++e) {
-      const Vec<D> rij = wrap ? periodic.nearest(xi - xp[idx[e]]) : Vec<D>(xi - xp[idx[e]]);
-      const Real r2 = rij.squaredNorm();
+    const auto b = off[i], end = off[i + 1];
+    for (auto e = b; e < end; ++e) out_r[e] = wrap ? periodic.nearest(xi - xp[idx[e]]) : Vec<D>(xi - xp[idx[e]]);
+    for (auto e = b; e < end; ++e) {
+      Real r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += R[D * e + d] * R[D * e + d];
       const Real r = std::sqrt(r2);
-      const KernelValue kv = k.eval(r);
-      out_r[e] = rij;
+      const KernelValue kv = k.eval_branchless(r);
       out_w[e] = kv.w;
       // grad_i W = dW/dr r_ij / r (zero for coincident particles), r_ij . grad W = r dW/dr,
       // so f = r dW/dr / (r^2 + eta^2): both from the one division by r (r^2 + eta^2).
-      const Real inv = r > 0.0 ? 1.0 / (r * (r2 + eta2)) : 0.0;
-      out_gw[e] = (kv.dw * (r2 + eta2) * inv) * rij;
+      const Real s = r2 + eta2;
+      const Real inv = r > 0.0 ? 1.0 / (r * s) : 0.0;
+      const Real g = kv.dw * s * inv;
+      for (int d = 0; d < D; ++d) G[D * e + d] = g * R[D * e + d];
       out_f[e] = kv.dw * r2 * inv;
     }
   }
