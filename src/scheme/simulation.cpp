@@ -768,32 +768,66 @@ void Simulation<D>::advect(Real dt) {
 template <int D>
 void Simulation<D>::shift_particles(Real dt) {
   StageTimer timer(times_.advect);
+  std::visit([&](const auto& k) { shift_with(k, dt); }, kernel_);
+}
+
+template <int D>
+template <class K>
+void Simulation<D>::shift_with(const K& kernel, Real dt) {
   const auto n = static_cast<std::int64_t>(p_.size());
   const Real h = s_.h();
-  const Real inv_w_dx = 1.0 / std::visit([&](const auto& k) { return k.W(s_.dx); }, kernel_);
+  const Real inv_w_dx = 1.0 / kernel.W(s_.dx);
   const Real limit = 0.1 * s_.dx;
-  // The concentration gradient from the step's pair cache, i.e. on the configuration at
-  // the start of the step (as the free-surface flags that exclude particles from the
-  // shift), not re-evaluated at the advected positions: the two differ by the step's
-  // displacement, a few hundredths of dx in the paper's case, and the cache saves a
-  // kernel evaluation per pair (about a tenth of the step). Displacements first, then
-  // applied.
-  const Real* w = pc_.w.data();
-  const Vec<D>* gw = pc_.gw.data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    acc_[i] = Vec<D>::Zero();
-    if (!is_fluid_[i] || p_.free_surface[i]) continue;
-    Vec<D> grad_c = Vec<D>::Zero();
-    for (auto e = nl_.begin(i); e < nl_.end(i); ++e) {
-      const Real f = w[e] * inv_w_dx;
-      // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
-      grad_c += (p_.m[nl_.indices[e]] / s_.rho0 * (1.0 + 0.2 * f * f * f * f)) * gw[e];
+  const bool wrap = s_.periodic.any();
+  const K k = kernel;
+  std::int64_t longest = 0;
+  for (std::int64_t i = 0; i < n; ++i) longest = std::max(longest, nl_.end(i) - nl_.begin(i));
+  // The concentration gradient at the positions after advection (Lind et al. 2012): the
+  // pair cache holds the start of the step, and taking the gradient there lets a particle
+  // that the step carried against a wall stay there (measured: the implicit viscous
+  // step's first, long step at dx = 1 mm then lost a fluid particle through the barrel).
+  // Displacements first, then applied: every particle sees the same configuration. Per
+  // particle, the separations, then their kernel terms in a branch-free loop the compiler
+  // vectorises, then the sum in neighbour order.
+#pragma omp parallel
+  {
+#pragma omp single
+    shift_scratch_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<Real>& buf = shift_scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    if (buf.size() < static_cast<std::size_t>((D + 1) * longest)) buf.resize(static_cast<std::size_t>((D + 1) * longest));
+    Real* R = buf.data();
+    Real* C = buf.data() + D * longest;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      acc_[i] = Vec<D>::Zero();
+      if (!is_fluid_[i] || p_.free_surface[i]) continue;
+      const auto b = nl_.begin(i);
+      const auto len = nl_.end(i) - b;
+      const Vec<D> xi = p_.x[i];
+      for (std::int64_t e = 0; e < len; ++e) {
+        const auto j = nl_.indices[b + e];
+        const Vec<D> rij = wrap ? s_.periodic.nearest(xi - p_.x[j]) : Vec<D>(xi - p_.x[j]);
+        for (int d = 0; d < D; ++d) R[D * e + d] = rij[d];
+        C[e] = p_.m[j];
+      }
+      for (std::int64_t e = 0; e < len; ++e) {
+        Real r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += R[D * e + d] * R[D * e + d];
+        const Real r = std::sqrt(r2);
+        const KernelValue kv = k.eval_branchless(r);
+        const Real f = kv.w * inv_w_dx;
+        // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
+        const Real c = C[e] / s_.rho0 * (1.0 + 0.2 * f * f * f * f) * kv.dw / r;
+        C[e] = r > 0.0 ? c : 0.0;
+      }
+      Vec<D> grad_c = Vec<D>::Zero();
+      for (std::int64_t e = 0; e < len; ++e)
+        for (int d = 0; d < D; ++d) grad_c[d] += C[e] * R[D * e + d];
+      Vec<D> dx = -(s_.shifting_coefficient * h * p_.v[i].norm() * dt) * grad_c;
+      const Real dl = dx.norm();
+      if (dl > limit) dx *= limit / dl;
+      acc_[i] = dx;
     }
-    Vec<D> d = -(s_.shifting_coefficient * h * p_.v[i].norm() * dt) * grad_c;
-    const Real len = d.norm();
-    if (len > limit) d *= limit / len;
-    acc_[i] = d;
   }
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)

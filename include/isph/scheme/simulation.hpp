@@ -174,6 +174,9 @@ class Simulation {
   void fix_closed_domain();
   /// nl_ for the present positions: a cell search, or the Verlet list filtered to 2h.
   void find_neighbors();
+  template <class K>
+  void shift_with(const K& kernel, Real dt);
+  std::vector<std::vector<Real>> shift_scratch_;  ///< per-thread scratch of shift_with
   /// Renumbers the particles: new index k is old index order[k] (a permutation).
   void permute(const std::vector<std::int32_t>& order);
   std::vector<std::int32_t> order_;  ///< scratch of reorder_particles()
