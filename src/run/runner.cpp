@@ -254,7 +254,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   auto check_fixed_step = [&](bool at_start) {
     if (!(c.fixed_step > 0.0)) return;
     const auto l = sim.time_step_limits();
-    const Real limit = std::min({c.scheme.max_dt, l[0], l[1], l[2], l[3]});
+    const Real limit = sim.stable_time_step(l);
     if (c.fixed_step <= limit * (1.0 + 1e-12)) return;
     std::ostringstream msg;
     msg << c.fixed_step_origin << " = " << c.fixed_step << " s is above the stability limit " << limit

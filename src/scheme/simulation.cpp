@@ -161,8 +161,7 @@ std::array<Real, 4> Simulation<D>::time_step_limits() const {
 }
 
 template <int D>
-Real Simulation<D>::stable_time_step() const {
-  const auto l = time_step_limits();
+Real Simulation<D>::stable_time_step(const std::array<Real, 4>& l) const {
   return std::min({s_.max_dt, l[0], l[1], l[2], l[3]});
 }
 
@@ -386,20 +385,23 @@ Vec<D> Simulation<D>::wall_offset(std::size_t i, std::size_t j) const {
 }
 
 template <int D>
+Vec<D> Simulation<D>::viscous_pair(std::size_t i, std::size_t j, const Vec<D>& rij, const Vec<D>& g, Real f,
+                                   Real beta, const Vec<D>& offset) const {
+  const Vec<D> dv = beta * (p_.v[i] - p_.v[j] - offset);
+  const Real c = p_.m[i] * s_.mu * p_.m[j] / (rho_op_[i] * rho_op_[j]);
+  if (s_.viscous_operator == ViscousOperator::monaghan)
+    return ops::monaghan_pair<D>(c, rij, g, 0.01 * s_.h() * s_.h(), dv);
+  return ops::morris_pair<D>(c, f, dv);
+}
+
+template <int D>
 Vec<D> Simulation<D>::viscous_pair_force(std::size_t i, std::size_t j) const {
   const Vec<D> rij = s_.periodic.nearest(p_.x[i] - p_.x[j]);
   const Real r = rij.norm();
   const Real eta2 = 0.01 * s_.h() * s_.h();
-  const Vec<D> dv = wall_beta(i, j) * (p_.v[i] - p_.v[j] - wall_offset(i, j));
-  const Real c = p_.m[i] * s_.mu * p_.m[j] / (rho_op_[i] * rho_op_[j]);
-  return std::visit(
-      [&](const auto& k) -> Vec<D> {
-        using K = std::decay_t<decltype(k)>;
-        const Vec<D> g = grad_W<K, D>(k, rij, r);
-        if (s_.viscous_operator == ViscousOperator::monaghan) return ops::monaghan_pair<D>(c, rij, g, eta2, dv);
-        return ops::morris_pair<D>(c, rij.dot(g) / (r * r + eta2), dv);
-      },
-      kernel_);
+  const Vec<D> g =
+      std::visit([&](const auto& k) -> Vec<D> { return grad_W<std::decay_t<decltype(k)>, D>(k, rij, r); }, kernel_);
+  return viscous_pair(i, j, rij, g, rij.dot(g) / (r * r + eta2), wall_beta(i, j), wall_offset(i, j));
 }
 
 template <int D>
@@ -920,8 +922,6 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
   load_tq_.resize(n);
   load_tqv_.resize(n);
   const bool extrapolated = s_.viscous_wall == ViscousWall::extrapolated;
-  const bool monaghan = s_.viscous_operator == ViscousOperator::monaghan;
-  const Real eta2 = 0.01 * s_.h() * s_.h();
   const auto ni = static_cast<std::int64_t>(n);
   // The pairs of the last step, with its geometry (the pair cache): the forces the fluid
   // felt from the body in that step, with the new pressure of Eq. 10 and the new
@@ -942,11 +942,8 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
         // Eq. 12 not (its pair force is not along r_ij).
         const Vec<D> on_i_pressure =
             -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
-        const Real beta = extrapolated ? beta_[e] : 1.0;
-        const Vec<D> dv = beta * (p_.v[i] - p_.v[j] - (extrapolated ? offset_[e] : Vec<D>::Zero()));
-        const Real c = p_.m[i] * s_.mu * p_.m[j] / (rho_op_[i] * rho_op_[j]);
-        const Vec<D> on_i_visc =
-            monaghan ? ops::monaghan_pair<D>(c, pc_.r[e], g, eta2, dv) : ops::morris_pair<D>(c, pc_.f[e], dv);
+        const Vec<D> on_i_visc = viscous_pair(i, j, pc_.r[e], g, pc_.f[e], extrapolated ? beta_[e] : 1.0,
+                                              extrapolated ? offset_[e] : Vec<D>::Zero());
         const Vec<D> on_body = -(on_i_pressure + on_i_visc);
         f += on_body;
         tq += cross2(Vec<D>(p_.x[j] - centre), on_body);
@@ -962,7 +959,7 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
     load.torque += load_tq_[i];
     load.viscous_torque += load_tqv_[i];
   }
-  if (!monaghan) add_transpose_traction(body, centre, load);
+  if (s_.viscous_operator == ViscousOperator::morris) add_transpose_traction(body, centre, load);
   return load;
 }
 

@@ -46,7 +46,9 @@ class Simulation {
   Simulation(Particles<D> particles, std::vector<Body> bodies, SchemeSettings settings);
 
   /// The stable step (Eq. 14, the viscous and the pressure limits) for the present state.
-  [[nodiscard]] Real stable_time_step() const;
+  [[nodiscard]] Real stable_time_step() const { return stable_time_step(time_step_limits()); }
+  /// The stable step from limits already computed by time_step_limits() (and time.max_step).
+  [[nodiscard]] Real stable_time_step(const std::array<Real, 4>& limits) const;
   /// The four limits of stable_time_step, for messages: {velocity, force, viscous,
   /// pressure} (the viscous one is infinite with the implicit viscous step, the pressure
   /// one before the first solve, where p = 0, and with time.pressure_factor = 0).
@@ -159,6 +161,10 @@ class Simulation {
   /// The viscous force (per unit depth in 2D) on fluid particle i from neighbour j, with
   /// the settings' operator and wall treatment, at the present positions and velocities.
   [[nodiscard]] Vec<D> viscous_pair_force(std::size_t i, std::size_t j) const;
+  /// The same from the pair's geometry (r_ij, grad_i W_ij, the factor f of Eq. 12 and 13)
+  /// and its wall factor and offset: one formula for the direct and the cached pairs.
+  [[nodiscard]] Vec<D> viscous_pair(std::size_t i, std::size_t j, const Vec<D>& rij, const Vec<D>& g, Real f,
+                                    Real beta, const Vec<D>& offset) const;
 
   /// Restores time and step counters (restart).
   void set_clock(Real t, std::int64_t step) {
