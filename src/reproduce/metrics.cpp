@@ -207,14 +207,10 @@ MomentMetrics measure_moment(const TankShape& tank, const FluidState& s, bool cl
   for (std::size_t i = 0; i < n; ++i) extent = std::max(extent, height_above_lower_arc(tank, s.x_tank[i], s.lab_angle));
   m.p_max_zone = classify(tank, m.p_max_tank, s.lab_angle, extent);
   m.centroid_tank = centroid(s.x_tank);
-  Real sb = 0.0, sr = 0.0, spa = 0.0, sp = 0.0;
+  Real sb = 0.0, sr = 0.0;
   int nb = 0, nr = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto z = classify(tank, s.x_tank[i], s.lab_angle, extent);
-    if (z.height < 1.0 / 3.0 && s.p[i] > 0.0) {
-      spa += s.p[i] * z.across;
-      sp += s.p[i];
-    }
     if (z.zone == "bottom") {
       sb += s.v_lab[i].norm();
       ++nb;
@@ -224,7 +220,6 @@ MomentMetrics measure_moment(const TankShape& tank, const FluidState& s, bool cl
       ++nr;
     }
   }
-  m.p_lower_across = sp > 0.0 ? spa / sp : 0.5;
   m.mean_speed_bottom = nb ? sb / nb : 0.0;
   m.mean_speed_right = nr ? sr / nr : 0.0;
   m.gaps = wall_gaps(tank, s.x_tank, m.surface, s.lab_angle, clockwise, dx);

@@ -736,8 +736,7 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
         << ", \"p_range\": " << jnum(m.p_max - m.p_min) << ", \"p_max_smoothed\": " << jnum(m.p_max_smoothed)
         << ", \"p_max_place\": {\"x_tank\": " << jnum(m.p_max_tank.x()) << ", \"y_tank\": " << jnum(m.p_max_tank.y())
         << ", \"across\": " << jnum(m.p_max_zone.across) << ", \"height\": " << jnum(m.p_max_zone.height)
-        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"p_lower_across\": " << jnum(m.p_lower_across)
-        << ", \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
+        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
         << jnum(m.centroid_tank.y()) << "], \"mean_speed_bottom\": " << jnum(m.mean_speed_bottom)
         << ", \"mean_speed_right\": " << jnum(m.mean_speed_right) << ", \"wall_gaps\": [";
       for (std::size_t g = 0; g < m.gaps.size(); ++g)

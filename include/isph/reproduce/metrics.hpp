@@ -104,10 +104,6 @@ struct MomentMetrics {
   Vec2 p_max_tank = Vec2::Zero();   ///< where the smoothed pressure is largest (tank frame)
   Real p_max_smoothed = 0;          ///< that smoothed value [Pa]
   ZonePosition p_max_zone;
-  /// Where across the lower third the pressure sits: the mean of `across` over the fluid
-  /// particles with height < 1/3, each weighted by its pressure (p > 0). A continuous
-  /// measure of the place of the largest pressure that one particle's noise cannot flip.
-  Real p_lower_across = 0;
   Vec2 centroid_tank = Vec2::Zero();
   Real mean_speed_bottom = 0, mean_speed_right = 0;  ///< lab speed in the "bottom" zone and in the right third
   std::vector<WallGap> gaps;
