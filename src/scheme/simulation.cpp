@@ -236,9 +236,6 @@ void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
   gather(want_div_, order);
   gather(unknown_of_, order);
   gather(column_, order);
-  gather(load_f_, order);
-  gather(load_tq_, order);
-  gather(load_tqv_, order);
   // The Verlet list holds old indices: the next search starts it afresh.
   verlet_.offsets.clear();
   verlet_.indices.clear();

@@ -53,17 +53,14 @@ struct CubicSpline {
     // The support test on r itself, so that W is exactly zero from r = 2h on (q = r / h
     // through the rounded 1/h can fall an ulp short of 2 there).
     if (!(r < support_)) return {0.0, 0.0};
-    // The two pieces as one sum, W = sigma/h^D (1/4 (2-q)+^3 - (1-q)+^3), with
-    // (x)+ = max(x, 0): for q < 1 it expands to 1 - 3/2 q^2 + 3/4 q^3. No branch
-    // between the pieces, which half the pairs of a step would mispredict.
-    const Real q = r * inv_h_;
-    const Real a = positive_part(2.0 - q);
-    const Real b = positive_part(1.0 - q);
-    return {norm_ * (0.25 * a * a * a - b * b * b), dnorm_ * (3.0 * b * b - 0.75 * a * a)};
+    return eval_branchless(r);
   }
   /// eval without a branch (the support as a factor 0 or 1), for loops over many pairs
   /// that the compiler turns into vector instructions; the same values as eval.
   [[nodiscard]] KernelValue eval_branchless(Real r) const {
+    // The two pieces as one sum, W = sigma/h^D (1/4 (2-q)+^3 - (1-q)+^3), with
+    // (x)+ = max(x, 0): for q < 1 it expands to 1 - 3/2 q^2 + 3/4 q^3. No branch
+    // between the pieces, which half the pairs of a step would mispredict.
     const Real in = r < support_ ? 1.0 : 0.0;
     const Real q = r * inv_h_;
     const Real a = positive_part(2.0 - q);
@@ -104,10 +101,7 @@ struct WendlandC2 {
   [[nodiscard]] Real dW(Real r) const { return eval(r).dw; }
   [[nodiscard]] KernelValue eval(Real r) const {
     if (!(r < support_)) return {0.0, 0.0};  // exactly zero from r = 2h on
-    const Real q = r * inv_h_;
-    const Real a = positive_part(1.0 - 0.5 * q);
-    const Real a3 = a * a * a;
-    return {norm_ * a3 * a * (2.0 * q + 1.0), dnorm_ * (-5.0 * q) * a3};
+    return eval_branchless(r);
   }
   [[nodiscard]] KernelValue eval_branchless(Real r) const {
     const Real in = r < support_ ? 1.0 : 0.0;
