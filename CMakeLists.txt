@@ -62,6 +62,26 @@ target_compile_definitions(isph PUBLIC EIGEN_DONT_PARALLELIZE)
 # evaluate both sides of a select (1 / (r (r^2 + eta^2)) where r = 0, thrown away) and so
 # vectorise the pair-cache loop (include/isph/operators/pairs.hpp).
 target_compile_options(isph PRIVATE -fno-math-errno -fno-trapping-math)
+# Code for the instruction set of the machine that builds it, as HPC codes do by default
+# (measured on the CI machine, AMD EPYC Zen 4: the paper's case 9 % faster than the
+# generic x86-64 build, docs/performance.md). OFF gives a binary that runs on any x86-64.
+# PUBLIC: Eigen's alignment of fixed-size types follows the vector width, so the tests
+# and tools that link the library must be compiled for the same one. FMA contraction
+# stays off, so that our expressions round as in the generic build (only Eigen's own
+# SIMD sums differ with the vector width): the hydrostatic case at rest then ends its
+# second with the generic build's fastest particle, 4.0 mm/s, where contraction gives
+# 11.4 mm/s. Both lie within the 2 to 11 mm/s that the particle reaches during the run;
+# contraction buys no speed here (measured the same within 1 %).
+option(ISPH_NATIVE "Compile for the building machine's instruction set (-march=native)" ON)
+if(ISPH_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ISPH_HAVE_MARCH_NATIVE)
+  if(ISPH_HAVE_MARCH_NATIVE)
+    target_compile_options(isph PUBLIC -march=native -ffp-contract=off)
+  else()
+    message(STATUS "isph: the compiler does not take -march=native; building for the generic target")
+  endif()
+endif()
 # isph validate reads its published reference tables from data/reference and draws its
 # plots with tools/plot_validation.py (both overridable at run time, see validate.hpp).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/validate/validate.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -201,8 +201,8 @@ TEST(Hydrostatic, StaysAtRestForOneSecond) {
   // pushes the side walls equally apart (no net horizontal force, no torque about the
   // tank's mid-line).
   const Real weight = setup.scheme.rho0 * g * 0.1 * H;
-  std::printf("load on the tank: (%.3f, %.3f) N/m, torque %.5f N m/m; weight %.3f N/m\n", load.force.x(),
-              load.force.y(), load.torque, weight);
+  std::printf("load on the tank: (%.3f, %.3f) N/m, torque %.5f N m/m; weight %.3f N/m; fastest particle %.5f m/s\n",
+              load.force.x(), load.force.y(), load.torque, weight, vmax);
   EXPECT_NEAR(-load.force.y() / weight, 1.0, 0.03);
   EXPECT_LT(std::abs(load.force.x()), 0.01 * weight);
   EXPECT_LT(std::abs(load.torque), 0.01 * weight * 0.05);

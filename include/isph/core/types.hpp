@@ -1,6 +1,13 @@
 #pragma once
 // Basic numeric types shared by every part of the solver.
+// GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics
+// (avx512fintrin.h, _mm256_undefined_pd; GCC bug 105593) wherever Eigen's AVX-512 code is
+// inlined, that is in every -march=native build on such a machine. The warning is turned
+// off for the lines of these headers only; the pragma's state is recorded by location.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Core>
+#pragma GCC diagnostic pop
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

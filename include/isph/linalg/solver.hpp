@@ -1,6 +1,10 @@
 #pragma once
 // Sparse linear systems and their iterative solvers. Nothing here knows about SPH.
+// As in core/types.hpp: GCC 12's false warning in its AVX-512 intrinsics (bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Sparse>
+#pragma GCC diagnostic pop
 #include <string>
 #include <vector>
 
