@@ -510,8 +510,8 @@ void Simulation<D>::solve_pressure(Real dt) {
       is_unknown_[i] = wet;
     }
     // Unknowns numbered cell by cell (the neighbour search's order), not by particle
-    // index: a row's neighbours are visited cell by cell, so its columns arrive almost
-    // sorted, and the solver's vectors are read almost in order.
+    // index: a row's neighbours are visited cell by cell, so the solver reads its
+    // vectors almost in order.
     for (const auto i : cells_.order()) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
     // The column each particle's pressure enters: its own unknown, or for a dummy its
     // wall particle's (-1: Dirichlet p = 0 on the free surface, or no equation).
@@ -609,7 +609,10 @@ void Simulation<D>::solve_pressure(Real dt) {
       }
       cols[0] = r;
       vals[0] = diag;
-      csr_.finish_row(r, len);
+      // The row stays in the order its columns were met: the slot map already merged
+      // the repeated ones, and the matrix-vector products, the Jacobi diagonal and
+      // hypre's IJ interface take any column order (sorting cost 5 % of the step).
+      csr_.finish_row_unsorted(r, len);
       b_[r] = rhs;
       x_[r] = p_.p[i];  // warm start from the last step's pressure
     }

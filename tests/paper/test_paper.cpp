@@ -90,22 +90,22 @@ TEST_F(PaperCoarse, TheCentrifugalShiftIsLargerAtHigherSpeed) {
   EXPECT_GT(mean_shift(2.5), mean_shift(0.5));
 }
 
-// The corner peak of the pressure at 3pi/2 and 2.5 rad/s takes a finer spacing than the
-// other directions: measured, the largest smoothed pressure sits across = 0.55 (0.5 rad/s)
-// and 0.55 (2.5 rad/s) at dx = 2.5 mm, 0.51 and 0.51 at 2 mm, but 0.44-0.48 and 0.99 (the
-// lower right corner) at 1.5 mm and 0.46 and 1.00 at the paper's 1 mm. So these two runs
-// are at 1.5 mm, and only to 0.8 of a turn (past alpha = 3pi/2). At 1.5 mm the corner peak
-// and the hydrostatic one at the bottom are close in height, and one run of this test (a
-// different trajectory at round-off: another particle order) found the 2.5 rad/s maximum
-// in the bottom zone, right of the 0.5 rad/s one. The test asks what the paper says, that
-// the place moves toward the lower right corner, not that it reaches it.
-TEST(PaperAtOneAndAHalfMillimetres, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {
+// The corner peak of the pressure at 3pi/2 and 2.5 rad/s takes the paper's spacing:
+// measured, the largest smoothed pressure sits across = 0.55 (0.5 rad/s) and 0.55
+// (2.5 rad/s) at dx = 2.5 mm, 0.51 and 0.51 at 2 mm; at 1.5 mm the corner peak and the
+// hydrostatic one at the bottom are close in height, and which one is larger changes with
+// round-off (a different particle order or summation order of the same step gave the
+// 2.5 rad/s maximum across = 0.99, then 0.39 left of the 0.5 rad/s one at 0.48); at the
+// paper's 1 mm it is 0.46-0.60 and 0.99-1.00 (the lower right corner) in every run so
+// far. So these two runs are at 1 mm, and only to 0.8 of a turn (past alpha = 3pi/2).
+// The test asks what the paper says, that the place moves toward the lower right
+// corner, not that it reaches it.
+TEST(PaperAtItsSpacing, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {
   omp_set_num_threads(2);
   Options opt;
   opt.progress = false;
   opt.animations = false;
   opt.only = {"inertial-0.5", "inertial-2.5"};
-  opt.overrides = {"discretisation.spacing=0.0015"};
   opt.turns = 0.8;
   opt.concurrent_runs = 2;
   const Result res = isph::reproduce::reproduce(opt);
@@ -113,7 +113,7 @@ TEST(PaperAtOneAndAHalfMillimetres, AtThreeHalvesPiTheLargestPressureMovesToward
   const auto* fast = res.run("inertial-2.5").at(6);
   ASSERT_NE(slow, nullptr);
   ASSERT_NE(fast, nullptr);
-  std::printf("alpha = 3pi/2, dx = 1.5 mm: largest smoothed pressure at across = %.3f (%s) at 0.5 rad/s, %.3f (%s) at "
+  std::printf("alpha = 3pi/2, dx = 1 mm: largest smoothed pressure at across = %.3f (%s) at 0.5 rad/s, %.3f (%s) at "
               "2.5 rad/s\n",
               slow->p_max_zone.across, slow->p_max_zone.zone.c_str(), fast->p_max_zone.across,
               fast->p_max_zone.zone.c_str());

@@ -53,6 +53,34 @@ SparseMatrix poisson(int n) {
   return A;
 }
 
+// The same matrix with each row left in the order it was written (CsrBuilder::
+// finish_row_unsorted, as the pressure assembly leaves its rows): the diagonal first,
+// then the neighbours in a scrambled order, no duplicates.
+SparseMatrix poisson_unsorted(int n) {
+  const int N = n * n;
+  CsrBuilder b;
+  b.reset(std::vector<int>(static_cast<std::size_t>(N), 5));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int r = j * n + i;
+      int k = 0;
+      auto put = [&](int col, Real val) {
+        b.cols(r)[k] = col;
+        b.vals(r)[k] = val;
+        ++k;
+      };
+      put(r, 4.0);
+      if (j + 1 < n) put(r + n, -1.0);
+      if (i > 0) put(r - 1, -1.0);
+      if (i + 1 < n) put(r + 1, -1.0);
+      if (j > 0) put(r - n, -1.0);
+      b.finish_row_unsorted(r, k);
+    }
+  SparseMatrix A;
+  b.build(A, N);
+  return A;
+}
+
 // Extreme eigenvalues of the 5-point Laplacian: 4 -+ 4 cos(pi/(n+1)).
 Real poisson_condition(int n) {
   const Real c = std::cos(isph::pi / (n + 1));
@@ -200,6 +228,33 @@ TEST_P(SolverTest, SolvesPoissonToTolerance) {
     EXPECT_LE(err, poisson_condition(n) * r.residual * (1.0 + 1e-6));
     EXPECT_LT(err, poisson_condition(n) * tol);
   }
+}
+
+// Column order is not part of the matrix: each solver (and the multigrid set-up) gives
+// the sorted matrix's solution, to its tolerance, from the unsorted one.
+TEST_P(SolverTest, UnsortedRowsGiveTheSortedMatrixSolution) {
+  const int n = 30;
+  const SparseMatrix A = poisson(n);
+  const SparseMatrix U = poisson_unsorted(n);
+  ASSERT_NE(A.innerIndexPtr()[1], U.innerIndexPtr()[1]);  // the two really differ in order
+  // Compared densely: Eigen's sparse-sparse expressions (A - U) assume sorted rows and
+  // must not be used on such a matrix.
+  EXPECT_EQ(Eigen::MatrixXd(A), Eigen::MatrixXd(U));
+  const Vector xs = smooth_solution(n);
+  const Vector b = A * xs;
+  SolverSettings s;
+  s.type = GetParam().type;
+  s.preconditioner = GetParam().preconditioner;
+  s.tolerance = 1e-10;
+  s.max_iterations = 5000;
+  Vector xa = Vector::Zero(b.size()), xu = Vector::Zero(b.size());
+  const auto ra = isph::linalg::solve(A, b, xa, s);
+  const auto ru = isph::linalg::solve(U, b, xu, s);
+  EXPECT_TRUE(ra.converged);
+  EXPECT_TRUE(ru.converged);
+  EXPECT_LE(ru.residual, s.tolerance);
+  // Both solve A x = b to 1e-10; they differ by at most what the bound allows each.
+  EXPECT_LT((xu - xa).norm() / xs.norm(), 2.0 * poisson_condition(n) * s.tolerance);
 }
 
 TEST_P(SolverTest, WarmStartAtSolutionNeedsNoIterations) {

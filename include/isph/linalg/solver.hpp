@@ -76,6 +76,9 @@ class CsrBuilder {
   Real* vals(int i) { return vals_.data() + start_[i]; }
   /// Sorts row i by column, merges duplicates and records its length n.
   void finish_row(int i, int n);
+  /// Records the length n of row i as written: for a caller whose row has no duplicate
+  /// column and that needs no column order (the matrix-vector product does not).
+  void finish_row_unsorted(int i, int n) { count_[i] = n; }
   /// Compacts into A (resized to rows x cols).
   void build(SparseMatrix& A, int ncols) const;
 

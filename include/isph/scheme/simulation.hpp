@@ -108,7 +108,12 @@ class Simulation {
   [[nodiscard]] const StageTimes& stage_times() const { return times_; }
   [[nodiscard]] const StepReport& last_report() const { return report_; }
   /// The last pressure system: matrix, right-hand side, and the particle of each row.
-  [[nodiscard]] const linalg::SparseMatrix& pressure_matrix() const { return A_; }
+  /// The matrix is a copy with each row sorted by column, so that Eigen's sparse
+  /// expressions (A - B, transposes) apply to it; the solver's own keeps each row in
+  /// the order the assembly met its columns.
+  [[nodiscard]] linalg::SparseMatrix pressure_matrix() const {
+    return linalg::SparseMatrix(Eigen::SparseMatrix<Real, Eigen::ColMajor, int>(A_));
+  }
   [[nodiscard]] const linalg::Vector& pressure_rhs() const { return b_; }
   [[nodiscard]] const std::vector<int>& unknown_index() const { return unknown_of_; }
   /// True if the last pressure solve had no free surface (see SchemeSettings::closed_domain).
@@ -236,7 +241,7 @@ class Simulation {
   /// Per-thread column -> slot map of the row being assembled (-1: no entry yet), so a
   /// column that several members of a wall group couple to is summed in place.
   std::vector<std::vector<int>> slots_;
-  linalg::SparseMatrix A_;
+  linalg::SparseMatrix A_;  ///< rows in assembly order, not sorted: no sparse-sparse expressions on it
   linalg::Solver solver_;  ///< keeps its work vectors from step to step
   linalg::Vector b_, x_;
   ImplicitViscosity<D> viscous_;
