@@ -842,10 +842,17 @@ void Simulation<D>::keep_off_walls() {
   const Real dmin = s_.wall_clearance * s_.dx;
   const Real reach = 0.5 * s_.dx;  // tangential: wall particles stand dx/2 apart
   const auto n = static_cast<std::int64_t>(p_.size());
+  // Only a fluid particle with a wall particle among its neighbours can be moved. The
+  // wall particles' own lists name them (a boundary particle's list holds its fluid
+  // neighbours, the same pairs), so most of the fluid is skipped without reading its list.
+  near_wall_.assign(p_.size(), 0);
+  for (std::int64_t j = 0; j < n; ++j)
+    if (p_.kind[j] == Kind::wall)
+      for (auto q = nl_.begin(j); q < nl_.end(j); ++q) near_wall_[static_cast<std::size_t>(nl_.indices[q])] = 1;
   std::int64_t count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (!is_fluid_[i]) continue;
+    if (!is_fluid_[i] || !near_wall_[i]) continue;
     bool moved = false;
     for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
       const auto j = nl_.indices[q];

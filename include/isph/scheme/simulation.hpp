@@ -221,6 +221,7 @@ class Simulation {
   std::vector<std::pair<Real, Real>> pose_;  ///< cos and sin of each body's angle, this step
   std::vector<Real> rho_op_, div_;
   std::vector<std::uint8_t> is_fluid_, is_unknown_, want_div_;
+  std::vector<std::uint8_t> near_wall_;  ///< keep_off_walls: fluid particles with a wall neighbour
   // Wall particles between dummy columns: their pressure sources and fixed weights (CSR).
   std::vector<std::int32_t> between_walls_, between_sources_;
   std::vector<std::int64_t> between_offsets_;
