@@ -22,13 +22,18 @@ using isph::linalg::SolverType;
 using isph::linalg::SparseMatrix;
 using isph::linalg::Vector;
 
+// How poisson() writes each row into the CsrBuilder. sorted: the entries out of order and
+// the diagonal in two halves, so that the builder's sorting and merging are exercised.
+// as_written: the diagonal first, then the neighbours out of order, no duplicates, left
+// in that order (CsrBuilder::finish_row_unsorted, as the pressure assembly leaves its rows).
+enum class RowOrder { sorted, as_written };
+
 // The 5-point Laplacian on an n x n grid with homogeneous Dirichlet conditions
 // (unknowns at interior nodes only), scaled by -1 so that it is SPD:
 //   4 u_ij - u_i-1,j - u_i+1,j - u_i,j-1 - u_i,j+1.
-// Built with CsrBuilder; each row's entries are written out of order and the diagonal
-// in two halves, so the builder's sorting and merging are exercised.
-SparseMatrix poisson(int n) {
+SparseMatrix poisson(int n, RowOrder order = RowOrder::sorted) {
   const int N = n * n;
+  const bool sorted = order == RowOrder::sorted;
   CsrBuilder b;
   b.reset(std::vector<int>(static_cast<std::size_t>(N), 6));
   for (int j = 0; j < n; ++j)
@@ -40,41 +45,18 @@ SparseMatrix poisson(int n) {
         b.vals(r)[k] = val;
         ++k;
       };
+      if (!sorted) put(r, 4.0);
       if (i + 1 < n) put(r + 1, -1.0);
-      put(r, 2.0);
+      if (sorted) put(r, 2.0);
       if (j > 0) put(r - n, -1.0);
       if (i > 0) put(r - 1, -1.0);
       if (j + 1 < n) put(r + n, -1.0);
-      put(r, 2.0);
-      b.finish_row(r, k);
-    }
-  SparseMatrix A;
-  b.build(A, N);
-  return A;
-}
-
-// The same matrix with each row left in the order it was written (CsrBuilder::
-// finish_row_unsorted, as the pressure assembly leaves its rows): the diagonal first,
-// then the neighbours in a scrambled order, no duplicates.
-SparseMatrix poisson_unsorted(int n) {
-  const int N = n * n;
-  CsrBuilder b;
-  b.reset(std::vector<int>(static_cast<std::size_t>(N), 5));
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int r = j * n + i;
-      int k = 0;
-      auto put = [&](int col, Real val) {
-        b.cols(r)[k] = col;
-        b.vals(r)[k] = val;
-        ++k;
-      };
-      put(r, 4.0);
-      if (j + 1 < n) put(r + n, -1.0);
-      if (i > 0) put(r - 1, -1.0);
-      if (i + 1 < n) put(r + 1, -1.0);
-      if (j > 0) put(r - n, -1.0);
-      b.finish_row_unsorted(r, k);
+      if (sorted) {
+        put(r, 2.0);
+        b.finish_row(r, k);
+      } else {
+        b.finish_row_unsorted(r, k);
+      }
     }
   SparseMatrix A;
   b.build(A, N);
@@ -200,7 +182,19 @@ struct SolverCase {
 
 void PrintTo(const SolverCase& c, std::ostream* os) { *os << c.name; }
 
-class SolverTest : public ::testing::TestWithParam<SolverCase> {};
+class SolverTest : public ::testing::TestWithParam<SolverCase> {
+ protected:
+  /// The parameter's solver and preconditioner with this tolerance and iteration limit.
+  static SolverSettings settings(Real tolerance = SolverSettings{}.tolerance,
+                                 int max_iterations = SolverSettings{}.max_iterations) {
+    SolverSettings s;
+    s.type = GetParam().type;
+    s.preconditioner = GetParam().preconditioner;
+    s.tolerance = tolerance;
+    s.max_iterations = max_iterations;
+    return s;
+  }
+};
 
 TEST_P(SolverTest, SolvesPoissonToTolerance) {
   const int n = 30;
@@ -208,11 +202,7 @@ TEST_P(SolverTest, SolvesPoissonToTolerance) {
   const Vector xs = smooth_solution(n);
   const Vector b = A * xs;
   for (const Real tol : {1e-6, 1e-10}) {
-    SolverSettings s;
-    s.type = GetParam().type;
-    s.preconditioner = GetParam().preconditioner;
-    s.tolerance = tol;
-    s.max_iterations = 5000;
+    const SolverSettings s = settings(tol, 5000);
     Vector x = Vector::Zero(b.size());
     const auto r = isph::linalg::solve(A, b, x, s);
     const Real true_res = (b - A * x).norm() / b.norm();
@@ -235,18 +225,18 @@ TEST_P(SolverTest, SolvesPoissonToTolerance) {
 TEST_P(SolverTest, UnsortedRowsGiveTheSortedMatrixSolution) {
   const int n = 30;
   const SparseMatrix A = poisson(n);
-  const SparseMatrix U = poisson_unsorted(n);
-  ASSERT_NE(A.innerIndexPtr()[1], U.innerIndexPtr()[1]);  // the two really differ in order
+  const SparseMatrix U = poisson(n, RowOrder::as_written);
+  bool out_of_order = false;  // the rows of U really are not sorted
+  for (int r = 0; r < U.outerSize(); ++r)
+    for (int k = U.outerIndexPtr()[r] + 1; k < U.outerIndexPtr()[r + 1]; ++k)
+      out_of_order = out_of_order || U.innerIndexPtr()[k - 1] > U.innerIndexPtr()[k];
+  ASSERT_TRUE(out_of_order);
   // Compared densely: Eigen's sparse-sparse expressions (A - U) assume sorted rows and
   // must not be used on such a matrix.
   EXPECT_EQ(Eigen::MatrixXd(A), Eigen::MatrixXd(U));
   const Vector xs = smooth_solution(n);
   const Vector b = A * xs;
-  SolverSettings s;
-  s.type = GetParam().type;
-  s.preconditioner = GetParam().preconditioner;
-  s.tolerance = 1e-10;
-  s.max_iterations = 5000;
+  const SolverSettings s = settings(1e-10, 5000);
   Vector xa = Vector::Zero(b.size()), xu = Vector::Zero(b.size());
   const auto ra = isph::linalg::solve(A, b, xa, s);
   const auto ru = isph::linalg::solve(U, b, xu, s);
@@ -262,10 +252,7 @@ TEST_P(SolverTest, WarmStartAtSolutionNeedsNoIterations) {
   const SparseMatrix A = poisson(n);
   const Vector xs = smooth_solution(n);
   const Vector b = A * xs;
-  SolverSettings s;
-  s.type = GetParam().type;
-  s.preconditioner = GetParam().preconditioner;
-  s.tolerance = 1e-8;
+  const SolverSettings s = settings(1e-8);
   Vector x = xs;
   const auto r = isph::linalg::solve(A, b, x, s);
   EXPECT_TRUE(r.converged);
@@ -277,9 +264,7 @@ TEST_P(SolverTest, WarmStartAtSolutionNeedsNoIterations) {
 TEST_P(SolverTest, ZeroRightHandSideGivesZero) {
   const SparseMatrix A = poisson(10);
   const Vector b = Vector::Zero(100);
-  SolverSettings s;
-  s.type = GetParam().type;
-  s.preconditioner = GetParam().preconditioner;
+  const SolverSettings s = settings();
   Vector x = Vector::Constant(100, 3.5);  // a non-zero warm start must be discarded
   const auto r = isph::linalg::solve(A, b, x, s);
   EXPECT_TRUE(r.converged);
@@ -302,11 +287,7 @@ TEST_P(SolverTest, NonConvergingSolveIsReported) {
   const int n = 60;
   const SparseMatrix A = poisson(n);
   const Vector b = A * smooth_solution(n);
-  SolverSettings s;
-  s.type = GetParam().type;
-  s.preconditioner = GetParam().preconditioner;
-  s.tolerance = 1e-12;
-  s.max_iterations = 1;
+  const SolverSettings s = settings(1e-12, 1);
   Vector x = Vector::Zero(b.size());
   const auto r = isph::linalg::solve(A, b, x, s);
   std::printf("[ solver   ] %s max_iterations=1: %d iterations, residual %.3e, converged %d\n", GetParam().name,
