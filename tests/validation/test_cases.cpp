@@ -177,11 +177,17 @@ TEST(Hydrostatic, FirstProjectionGivesHydrostaticBottomPressure) {
 }
 
 // The tank at rest for 1 s (glycerol, dx = 2 mm): the bottom pressure stays within
-// 3 % of rho g H and every fluid particle is slower than 1 % of sqrt(g H).
+// 3 % of rho g H and at the end every fluid particle is slower than 1 % of sqrt(g H).
+// During the second the fastest particle is one of the free surface moving down, at
+// about the speed g dt that gravity gives it in one step (measured: 11.5 mm/s at
+// t = 0.95 s, g dt = 10.6 mm/s, against 7.0 mm/s for 1 % of sqrt(g H)): the correction
+// does not quite take back the step's gravity at p = 0. A spurious flow that grew from
+// step to step would exceed that; so no particle may at any step be faster than one
+// and a half steps of free fall.
 TEST(Hydrostatic, StaysAtRestForOneSecond) {
   const auto params = load_case("hydrostatic", {});
   const auto setup = build_case(params);
-  Real bottom = 0.0, vmax = 0.0;
+  Real bottom = 0.0, vmax = 0.0, vmax_run = 0.0, dt_max = 0.0;
   Simulation<2>::Load load;
   RunOptions opt;
   opt.progress = false;
@@ -191,12 +197,16 @@ TEST(Hydrostatic, StaysAtRestForOneSecond) {
     vmax = 0.0;
     for (std::size_t i = 0; i < sim.particles().size(); ++i)
       if (sim.particles().kind[i] == Kind::fluid) vmax = std::max(vmax, sim.particles().v[i].norm());
+    vmax_run = std::max(vmax_run, vmax);
+    dt_max = std::max(dt_max, sim.last_report().dt);
   };
   const auto s = run_case(setup, params, opt);
   EXPECT_EQ(s.failed_solves, 0);
   const Real H = 0.05, g = 9.81;
   EXPECT_NEAR(bottom / (setup.scheme.rho0 * g * H), 1.0, 0.03);
   EXPECT_LT(vmax, 0.01 * std::sqrt(g * H));
+  std::printf("fastest particle during the second %.5f m/s; g dt = %.5f m/s\n", vmax_run, g * dt_max);
+  EXPECT_LT(vmax_run, 1.5 * g * dt_max);
   // The fluid's pressure on the tank carries its weight, rho g A per unit depth, and
   // pushes the side walls equally apart (no net horizontal force, no torque about the
   // tank's mid-line).
