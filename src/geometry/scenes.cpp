@@ -6,13 +6,13 @@
 
 namespace isph::geometry {
 
-Vec2 Container::to_container_frame(const Vec2& x, Real t) const {
-  if (motion.kind == MotionLaw::Kind::fixed) return x;
-  return motion.centre + rotate(x - motion.centre, -motion.angle(t));
+Container::TestAt Container::test_at(Real t) const {
+  const bool moving = motion.kind != MotionLaw::Kind::fixed;
+  const Real back = moving ? -motion.angle(t) : 0.0;
+  return {moving, motion.centre, std::cos(back), std::sin(back), local_test()};
 }
 
-bool Container::contains(const Vec2& x, Real t) const { return contains_local(to_container_frame(x, t)); }
-
+bool Container::contains(const Vec2& x, Real t) const { return test_at(t)(x); }
 
 namespace {
 

@@ -352,12 +352,8 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     // Every fluid particle must stay inside its container.
     const auto& p = sim.particles();
     const Real tol = 0.5 * c.scheme.dx;
-    // The container's frame at this time, with one cos and sin for all particles.
-    const auto& motion = c.scene.container.motion;
-    const Real back = motion.kind == MotionLaw::Kind::fixed ? 0.0 : -motion.angle(sim.time());
-    const Real cb = std::cos(back), sb = std::sin(back);
-    auto to_box = [&](const Vec2& x) { return Vec2(motion.centre + rotate(x - motion.centre, cb, sb)); };
-    const auto inside = c.scene.container.local_test();
+    // The container at this time, with one cos and sin for all particles.
+    const auto inside = c.scene.container.test_at(sim.time());
     // The first fluid particle outside, if any (a minimum index: the same for any thread count).
     const auto np = static_cast<std::int64_t>(p.size());
     std::int64_t lost = np;
@@ -366,10 +362,9 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
       const auto i = static_cast<std::size_t>(k);
       if (p.kind[i] != Kind::fluid) continue;
       // Half a spacing of slack across a wall line before a particle counts as lost.
-      const Vec2 y = to_box(p.x[i]);
-      bool far_out = !inside(y);
+      bool far_out = !inside(p.x[i]);
       for (const Vec2& d : {Vec2(tol, 0), Vec2(-tol, 0), Vec2(0, tol), Vec2(0, -tol)})
-        if (far_out && inside(to_box(p.x[i] + d))) far_out = false;
+        if (far_out && inside(p.x[i] + d)) far_out = false;
       if (far_out) lost = std::min(lost, k);
     }
     if (lost < np) {

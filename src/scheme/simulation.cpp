@@ -236,6 +236,7 @@ void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
   gather(want_div_, order);
   gather(unknown_of_, order);
   gather(column_, order);
+  gather(near_wall_, order);
   // The Verlet list holds old indices: the next search starts it afresh.
   verlet_.offsets.clear();
   verlet_.indices.clear();

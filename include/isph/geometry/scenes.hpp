@@ -35,8 +35,22 @@ struct Container {
     }
   };
   [[nodiscard]] LocalTest local_test() const { return {kind, sector.test(), lo, hi}; }
+  /// The container at one time, for a loop over many points: the frame's cos and sin and
+  /// the local test's set-up done once.
+  struct TestAt {
+    bool moving;
+    Vec2 centre;
+    Real cos_back, sin_back;  ///< of minus the container's angle
+    LocalTest local;
+    /// x mapped into the container's own frame (its position at t = 0).
+    [[nodiscard]] Vec2 to_local(const Vec2& x) const {
+      return moving ? Vec2(centre + rotate(x - centre, cos_back, sin_back)) : x;
+    }
+    [[nodiscard]] bool operator()(const Vec2& x) const { return local(to_local(x)); }
+  };
+  [[nodiscard]] TestAt test_at(Real t) const;
   /// Maps x at time t into the container's own frame (its position at t = 0).
-  [[nodiscard]] Vec2 to_container_frame(const Vec2& x, Real t) const;
+  [[nodiscard]] Vec2 to_container_frame(const Vec2& x, Real t) const { return test_at(t).to_local(x); }
 };
 
 /// A polyline drawn in pictures; it moves with `body` (-1: fixed in space).
