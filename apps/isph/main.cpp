@@ -196,6 +196,9 @@ int main(int argc, char** argv) {
       std::printf("CPU time of the steps %.3f s (all threads)\n", s.cpu_seconds);
       std::printf("solver iterations per step: mean %.1f, max %d; failed solves %d; wall safeguard used %lld times\n",
                   s.mean_iterations, s.max_iterations, s.failed_solves, static_cast<long long>(s.wall_contacts));
+      if (setup.scheme.solver.preconditioner == isph::linalg::Preconditioner::amg)
+        std::printf("multigrid set-ups: %lld in %lld steps\n", static_cast<long long>(s.amg_setups),
+                    static_cast<long long>(s.steps));
       if (setup.scheme.viscous_scheme == isph::ViscousScheme::backward_euler)
         std::printf("implicit viscous iterations per step (both components): mean %.1f, max %d\n",
                     s.mean_viscous_iterations, s.max_viscous_iterations);

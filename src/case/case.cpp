@@ -184,6 +184,10 @@ io::Schema make_schema() {
   s.add(word("pressure.preconditioner", "jacobi", {"jacobi", "amg"},
              "preconditioner: the paper's Jacobi (diagonal), or algebraic multigrid (one hypre BoomerAMG V-cycle; "
              "for large cases, and with pressure.solver = cg where the matrix is symmetric positive definite)"));
+  s.add(integer("pressure.amg_setup_interval", 10,
+                "with pressure.preconditioner = amg: one multigrid set-up serves up to this many steps (until the "
+                "particles are renumbered, or sooner when the iteration count doubles); 1 = a set-up every step",
+                1, 1000000));
   s.add(real("pressure.tolerance", "0.001", "stop at this normalised residual |b - Ax| / |b|", 0.0, 0.5, true));
   s.add(integer("pressure.max_iterations", 1000, "iteration limit of one solve", 1, 1000000));
   s.add(integer("pressure.max_failed_solves", 5, "solves in a row that may miss the tolerance before the run stops",
@@ -315,6 +319,7 @@ CaseSetup build_case(const io::Parameters& p) {
   s.solver.preconditioner =
       p.string("pressure.preconditioner") == "amg" ? linalg::Preconditioner::amg : linalg::Preconditioner::jacobi;
   s.solver.tolerance = p.real("pressure.tolerance");
+  s.solver.amg_setup_interval = static_cast<int>(p.integer("pressure.amg_setup_interval"));
   s.solver.max_iterations = static_cast<int>(p.integer("pressure.max_iterations"));
   c.max_failed_solves = static_cast<int>(p.integer("pressure.max_failed_solves"));
   s.free_surface_threshold = p.real("pressure.free_surface_threshold");

@@ -4,6 +4,7 @@
 #include <HYPRE_parcsr_ls.h>
 #include <mpi.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <numeric>
 #include <string>
@@ -60,20 +61,43 @@ void check(HYPRE_Int code, const char* what) {
 // solve frees them.
 class Matrix {
  public:
-  explicit Matrix(const SparseMatrix& A) {
-    const int n = static_cast<int>(A.rows());
+  /// A itself, or with a space: A's rows at their places in a matrix of the space's size,
+  /// whose other rows are `fill` on the diagonal and nothing else.
+  Matrix(const SparseMatrix& A, const RowSpace* space, Real fill) {
+    const int m = static_cast<int>(A.rows());
+    const int n = space != nullptr ? space->size : m;
     check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &m_), "IJMatrixCreate");
     check(HYPRE_IJMatrixSetObjectType(m_, HYPRE_PARCSR), "IJMatrixSetObjectType");
-    std::vector<HYPRE_Int> ncols(static_cast<std::size_t>(n)), offd(static_cast<std::size_t>(n), 0);
-    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(n));
     const int* outer = A.outerIndexPtr();
-    for (int i = 0; i < n; ++i) ncols[static_cast<std::size_t>(i)] = outer[i + 1] - outer[i];
-    std::iota(rows.begin(), rows.end(), 0);
+    const int* inner = A.innerIndexPtr();
+    const Real* val = A.valuePtr();
+    std::vector<HYPRE_Int> ncols(static_cast<std::size_t>(n), 1), offd(static_cast<std::size_t>(n), 0);
+    for (int r = 0; r < m; ++r) ncols[static_cast<std::size_t>(place(space, r))] = outer[r + 1] - outer[r];
     // One process holds every column: all entries are in the "diagonal block".
     check(HYPRE_IJMatrixSetDiagOffdSizes(m_, ncols.data(), offd.data()), "IJMatrixSetDiagOffdSizes");
     check(HYPRE_IJMatrixInitialize(m_), "IJMatrixInitialize");
-    check(HYPRE_IJMatrixSetValues(m_, n, ncols.data(), rows.data(), A.innerIndexPtr(), A.valuePtr()),
-          "IJMatrixSetValues");
+    if (space == nullptr) {
+      std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(n));
+      std::iota(rows.begin(), rows.end(), 0);
+      check(HYPRE_IJMatrixSetValues(m_, n, ncols.data(), rows.data(), inner, val), "IJMatrixSetValues");
+    } else {
+      // Row by row, with the columns renumbered into the space, through a buffer of one
+      // row: no second copy of the matrix.
+      std::vector<HYPRE_BigInt> cols;
+      for (int r = 0; r < m; ++r) {
+        HYPRE_Int len = outer[r + 1] - outer[r];
+        const HYPRE_BigInt row = place(space, r);
+        cols.resize(static_cast<std::size_t>(len));
+        for (HYPRE_Int k = 0; k < len; ++k) cols[static_cast<std::size_t>(k)] = place(space, inner[outer[r] + k]);
+        check(HYPRE_IJMatrixSetValues(m_, 1, &len, &row, cols.data(), val + outer[r]), "IJMatrixSetValues");
+      }
+      std::vector<char> used(static_cast<std::size_t>(n), 0);
+      for (int r = 0; r < m; ++r) used[static_cast<std::size_t>(place(space, r))] = 1;
+      HYPRE_Int one = 1;
+      for (HYPRE_BigInt i = 0; i < n; ++i)
+        if (used[static_cast<std::size_t>(i)] == 0)
+          check(HYPRE_IJMatrixSetValues(m_, 1, &one, &i, &i, &fill), "IJMatrixSetValues");
+    }
     check(HYPRE_IJMatrixAssemble(m_), "IJMatrixAssemble");
     void* obj = nullptr;
     check(HYPRE_IJMatrixGetObject(m_, &obj), "IJMatrixGetObject");
@@ -84,20 +108,28 @@ class Matrix {
   Matrix& operator=(const Matrix&) = delete;
   [[nodiscard]] HYPRE_ParCSRMatrix par() const { return par_; }
 
+  static int place(const RowSpace* space, int r) {
+    return space != nullptr ? (*space->place)[static_cast<std::size_t>(r)] : r;
+  }
+
  private:
   HYPRE_IJMatrix m_ = nullptr;
   HYPRE_ParCSRMatrix par_ = nullptr;
 };
 
+/// A vector of the system, in hypre's numbering: v itself, or placed in the space (zero
+/// elsewhere).
 class ParVector {
  public:
-  explicit ParVector(const Vector& v) : rows_(static_cast<std::size_t>(v.size())) {
-    const int n = static_cast<int>(v.size());
-    std::iota(rows_.begin(), rows_.end(), 0);
+  ParVector(const Vector& v, const RowSpace* space) : space_(space) {
+    const int n = space != nullptr ? space->size : static_cast<int>(v.size());
     check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &v_), "IJVectorCreate");
     check(HYPRE_IJVectorSetObjectType(v_, HYPRE_PARCSR), "IJVectorSetObjectType");
     check(HYPRE_IJVectorInitialize(v_), "IJVectorInitialize");
-    check(HYPRE_IJVectorSetValues(v_, n, rows_.data(), v.data()), "IJVectorSetValues");
+    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(v.size()));
+    for (int r = 0; r < static_cast<int>(v.size()); ++r) rows[static_cast<std::size_t>(r)] = Matrix::place(space, r);
+    // A space's other entries: IJVectorInitialize leaves them zero.
+    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorSetValues");
     check(HYPRE_IJVectorAssemble(v_), "IJVectorAssemble");
     void* obj = nullptr;
     check(HYPRE_IJVectorGetObject(v_, &obj), "IJVectorGetObject");
@@ -107,12 +139,24 @@ class ParVector {
   ParVector(const ParVector&) = delete;
   ParVector& operator=(const ParVector&) = delete;
   [[nodiscard]] HYPRE_ParVector par() const { return par_; }
+  /// Sets the system's entries (the space's other entries to zero).
+  void assign(const Vector& v) {
+    check(HYPRE_ParVectorSetConstantValues(par_, 0.0), "ParVectorSetConstantValues");
+    std::vector<HYPRE_BigInt> rows = indices(v.size());
+    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorSetValues");
+  }
   void copy_to(Vector& v) const {
-    check(HYPRE_IJVectorGetValues(v_, static_cast<int>(v.size()), rows_.data(), v.data()), "IJVectorGetValues");
+    std::vector<HYPRE_BigInt> rows = indices(v.size());
+    check(HYPRE_IJVectorGetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorGetValues");
   }
 
  private:
-  std::vector<HYPRE_BigInt> rows_;
+  [[nodiscard]] std::vector<HYPRE_BigInt> indices(Eigen::Index m) const {
+    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(m));
+    for (int r = 0; r < static_cast<int>(m); ++r) rows[static_cast<std::size_t>(r)] = Matrix::place(space_, r);
+    return rows;
+  }
+  const RowSpace* space_;
   HYPRE_IJVector v_ = nullptr;
   HYPRE_ParVector par_ = nullptr;
 };
@@ -127,6 +171,10 @@ class HypreSolver {
   HypreSolver(const HypreSolver&) = delete;
   HypreSolver& operator=(const HypreSolver&) = delete;
   HYPRE_Solver* out() { return &s_; }
+  void reset() {
+    if (s_ != nullptr) destroy_(s_);
+    s_ = nullptr;
+  }
   [[nodiscard]] HYPRE_Solver get() const { return s_; }
 
  private:
@@ -144,7 +192,13 @@ class HypreSolver {
 // of CPU (4 iterations) with standard coarsening, 121 ms (7 iterations, operator
 // complexity 1.07) with one aggressive level, 132 ms with two. Forward Gauss-Seidel on
 // the way down and backward on the way up make the cycle a symmetric operator, as CG
-// needs; Gaussian elimination on the coarsest level.
+// needs; Gaussian elimination on the coarsest level. hypre's plain (hybrid) Gauss-Seidel,
+// types 3 and 4, divides by the diagonal of the matrix it relaxes on; the l1 variants
+// (13 and 14) by norms stored at the set-up, the same on one process, but with a kept
+// hierarchy (AmgSolver) those belong to the old matrix: a row that became decoupled
+// (diagonal 1) was relaxed with its old, 1e-4 times smaller, norm, the cycle was no
+// longer positive definite, and CG stopped after 1-6 iterations with residuals of
+// 0.005-0.5 (the coarse dam break, 13 of 60 steps).
 void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "BoomerAMGSetPrintLevel");
   check(HYPRE_BoomerAMGSetMaxIter(amg, 1), "BoomerAMGSetMaxIter");
@@ -155,8 +209,8 @@ void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25), "BoomerAMGSetStrongThreshold");
   check(HYPRE_BoomerAMGSetAggNumLevels(amg, 1), "BoomerAMGSetAggNumLevels");
   check(HYPRE_BoomerAMGSetAggInterpType(amg, 4), "BoomerAMGSetAggInterpType");  // multipass
-  check(HYPRE_BoomerAMGSetCycleRelaxType(amg, 13, 1), "BoomerAMGSetCycleRelaxType");  // forward GS down
-  check(HYPRE_BoomerAMGSetCycleRelaxType(amg, 14, 2), "BoomerAMGSetCycleRelaxType");  // backward GS up
+  check(HYPRE_BoomerAMGSetCycleRelaxType(amg, 3, 1), "BoomerAMGSetCycleRelaxType");  // forward GS down
+  check(HYPRE_BoomerAMGSetCycleRelaxType(amg, 4, 2), "BoomerAMGSetCycleRelaxType");  // backward GS up
   check(HYPRE_BoomerAMGSetCycleRelaxType(amg, 9, 3), "BoomerAMGSetCycleRelaxType");   // direct, coarsest
   check(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "BoomerAMGSetNumSweeps");
 }
@@ -165,9 +219,73 @@ Real relative_residual(const SparseMatrix& A, const Vector& b, const Vector& x) 
   return (b - A * x).norm() / b.norm();
 }
 
+// The preconditioner's set-up for the Krylov solvers when the hierarchy is set up (or
+// kept) outside them.
+HYPRE_Int no_setup(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_ParVector) { return 0; }
+
+// The mean |diagonal| of A (1 for a matrix without one): the diagonal of the decoupled rows.
+Real mean_diagonal(const SparseMatrix& A) {
+  Real sum = 0.0;
+  Eigen::Index count = 0;
+  for (Eigen::Index r = 0; r < A.outerSize(); ++r)
+    for (SparseMatrix::InnerIterator it(A, r); it; ++it)
+      if (it.col() == r) {
+        sum += std::abs(it.value());
+        ++count;
+      }
+  return count > 0 && sum > 0.0 ? sum / static_cast<Real>(count) : 1.0;
+}
+
+// The Krylov iterations on (A, b) from x, preconditioned by the set-up hierarchy `amg`.
+int krylov(HYPRE_Solver amg, const Matrix& A, const ParVector& b, const ParVector& x, const SolverSettings& s) {
+  HYPRE_Int iterations = 0;
+  if (s.type == SolverType::cg) {
+    HypreSolver pcg(HYPRE_ParCSRPCGDestroy);
+    check(HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, pcg.out()), "ParCSRPCGCreate");
+    check(HYPRE_PCGSetTol(pcg.get(), s.tolerance), "PCGSetTol");
+    check(HYPRE_PCGSetMaxIter(pcg.get(), s.max_iterations), "PCGSetMaxIter");
+    // Stop on the 2-norm of the residual relative to |b|, the criterion of linalg::solve
+    // (hypre's default is the preconditioned norm).
+    check(HYPRE_PCGSetTwoNorm(pcg.get(), 1), "PCGSetTwoNorm");
+    check(HYPRE_PCGSetPrintLevel(pcg.get(), 0), "PCGSetPrintLevel");
+    check(HYPRE_ParCSRPCGSetPrecond(pcg.get(), HYPRE_BoomerAMGSolve, no_setup, amg), "ParCSRPCGSetPrecond");
+    check(HYPRE_ParCSRPCGSetup(pcg.get(), A.par(), b.par(), x.par()), "ParCSRPCGSetup");
+    check(HYPRE_ParCSRPCGSolve(pcg.get(), A.par(), b.par(), x.par()), "ParCSRPCGSolve");
+    check(HYPRE_PCGGetNumIterations(pcg.get(), &iterations), "PCGGetNumIterations");
+  } else {
+    HypreSolver bicg(HYPRE_ParCSRBiCGSTABDestroy);
+    check(HYPRE_ParCSRBiCGSTABCreate(MPI_COMM_SELF, bicg.out()), "ParCSRBiCGSTABCreate");
+    check(HYPRE_BiCGSTABSetTol(bicg.get(), s.tolerance), "BiCGSTABSetTol");
+    check(HYPRE_BiCGSTABSetMaxIter(bicg.get(), s.max_iterations), "BiCGSTABSetMaxIter");
+    check(HYPRE_BiCGSTABSetPrintLevel(bicg.get(), 0), "BiCGSTABSetPrintLevel");
+    check(HYPRE_ParCSRBiCGSTABSetPrecond(bicg.get(), HYPRE_BoomerAMGSolve, no_setup, amg),
+          "ParCSRBiCGSTABSetPrecond");
+    check(HYPRE_ParCSRBiCGSTABSetup(bicg.get(), A.par(), b.par(), x.par()), "ParCSRBiCGSTABSetup");
+    check(HYPRE_ParCSRBiCGSTABSolve(bicg.get(), A.par(), b.par(), x.par()), "ParCSRBiCGSTABSolve");
+    check(HYPRE_BiCGSTABGetNumIterations(bicg.get(), &iterations), "BiCGSTABGetNumIterations");
+  }
+  return static_cast<int>(iterations);
+}
+
 }  // namespace
 
-SolveResult solve_amg(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s) {
+struct AmgSolver::State {
+  HypreSolver amg{HYPRE_BoomerAMGDestroy};
+  bool kept = false;  ///< amg holds a hierarchy for the space below
+  int size = 0;
+  std::uint64_t numbering = 0;
+  int served = 0;            ///< solves preconditioned by the kept hierarchy, its own included
+  int fresh_iterations = 0;  ///< iterations of the solve right after its set-up
+  bool stale = false;        ///< set up anew at the next solve
+  long setups = 0;
+};
+
+AmgSolver::AmgSolver() : state_(std::make_unique<State>()) {}
+AmgSolver::~AmgSolver() = default;
+long AmgSolver::setups() const { return state_->setups; }
+
+SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
+                             const RowSpace* space) {
   if (A.rows() == 0) return {0, 0.0, true};
   if (x.size() != b.size()) x = Vector::Zero(b.size());
   if (b.norm() == 0.0) {
@@ -185,50 +303,68 @@ SolveResult solve_amg(const SparseMatrix& A, const Vector& b, Vector& x, const S
     compressed.makeCompressed();
     M = &compressed;
   }
-  const Matrix hA(*M);
-  const ParVector hb(b);
-  const ParVector hx(x);
+  // Without a space (or with a set-up for every solve) the system is solved as it is.
+  const bool keep = space != nullptr && s.amg_setup_interval > 1;
+  const RowSpace* sp = keep ? space : nullptr;
+  const Matrix hA(*M, sp, keep ? mean_diagonal(*M) : 1.0);
+  const ParVector hb(b, sp);
+  ParVector hx(x, sp);
 
-  HypreSolver amg(HYPRE_BoomerAMGDestroy);
-  check(HYPRE_BoomerAMGCreate(amg.out()), "BoomerAMGCreate");
-  configure_amg(amg.get());
-
-  HYPRE_Int iterations = 0;
-  if (s.type == SolverType::cg) {
-    HypreSolver pcg(HYPRE_ParCSRPCGDestroy);
-    check(HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, pcg.out()), "ParCSRPCGCreate");
-    check(HYPRE_PCGSetTol(pcg.get(), s.tolerance), "PCGSetTol");
-    check(HYPRE_PCGSetMaxIter(pcg.get(), s.max_iterations), "PCGSetMaxIter");
-    // Stop on the 2-norm of the residual relative to |b|, the criterion of linalg::solve
-    // (hypre's default is the preconditioned norm).
-    check(HYPRE_PCGSetTwoNorm(pcg.get(), 1), "PCGSetTwoNorm");
-    check(HYPRE_PCGSetPrintLevel(pcg.get(), 0), "PCGSetPrintLevel");
-    check(HYPRE_ParCSRPCGSetPrecond(pcg.get(), HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg.get()),
-          "ParCSRPCGSetPrecond");
-    check(HYPRE_ParCSRPCGSetup(pcg.get(), hA.par(), hb.par(), hx.par()), "ParCSRPCGSetup");
-    check(HYPRE_ParCSRPCGSolve(pcg.get(), hA.par(), hb.par(), hx.par()), "ParCSRPCGSolve");
-    check(HYPRE_PCGGetNumIterations(pcg.get(), &iterations), "PCGGetNumIterations");
-  } else {
-    HypreSolver bicg(HYPRE_ParCSRBiCGSTABDestroy);
-    check(HYPRE_ParCSRBiCGSTABCreate(MPI_COMM_SELF, bicg.out()), "ParCSRBiCGSTABCreate");
-    check(HYPRE_BiCGSTABSetTol(bicg.get(), s.tolerance), "BiCGSTABSetTol");
-    check(HYPRE_BiCGSTABSetMaxIter(bicg.get(), s.max_iterations), "BiCGSTABSetMaxIter");
-    check(HYPRE_BiCGSTABSetPrintLevel(bicg.get(), 0), "BiCGSTABSetPrintLevel");
-    check(HYPRE_ParCSRBiCGSTABSetPrecond(bicg.get(), HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg.get()),
-          "ParCSRBiCGSTABSetPrecond");
-    check(HYPRE_ParCSRBiCGSTABSetup(bicg.get(), hA.par(), hb.par(), hx.par()), "ParCSRBiCGSTABSetup");
-    check(HYPRE_ParCSRBiCGSTABSolve(bicg.get(), hA.par(), hb.par(), hx.par()), "ParCSRBiCGSTABSolve");
-    check(HYPRE_BiCGSTABGetNumIterations(bicg.get(), &iterations), "BiCGSTABGetNumIterations");
-  }
-  hx.copy_to(x);
-
+  State& st = *state_;
+  const bool reuse = keep && st.kept && !st.stale && st.size == space->size && st.numbering == space->numbering &&
+                     st.served < s.amg_setup_interval;
   SolveResult r;
-  r.iterations = static_cast<int>(iterations);
-  r.residual = relative_residual(A, b, x);
-  // As in linalg::solve: the verdict is on the true residual, with a small allowance
-  // for the round-off between it and the solver's recurrence.
-  r.converged = x.allFinite() && r.residual <= 1.5 * s.tolerance;
+  auto set_up = [&] {
+    st.amg.reset();
+    check(HYPRE_BoomerAMGCreate(st.amg.out()), "BoomerAMGCreate");
+    configure_amg(st.amg.get());
+    check(HYPRE_BoomerAMGSetup(st.amg.get(), hA.par(), hb.par(), hx.par()), "BoomerAMGSetup");
+    st.kept = keep;
+    st.size = keep ? space->size : 0;
+    st.numbering = keep ? space->numbering : 0;
+    st.served = 0;
+    st.stale = false;
+    ++st.setups;
+    ++r.setups;
+  };
+  auto judge = [&] {
+    hx.copy_to(x);
+    r.residual = relative_residual(A, b, x);
+    // As in linalg::solve: the verdict is on the true residual, with a small allowance
+    // for the round-off between it and the solver's recurrence.
+    r.converged = x.allFinite() && r.residual <= 1.5 * s.tolerance;
+  };
+  Vector start;
+  if (reuse) {
+    start = x;  // for a repeat with a set-up of its own
+  } else {
+    set_up();
+  }
+  int last = krylov(st.amg.get(), hA, hb, hx, s);
+  r.iterations = last;
+  judge();
+  if (reuse && !r.converged) {
+    // The kept hierarchy did not carry this system: a set-up of its own, from the same start.
+    x = start;
+    hx.assign(x);
+    set_up();
+    last = krylov(st.amg.get(), hA, hb, hx, s);
+    r.iterations += last;
+    judge();
+  }
+  if (r.setups > 0) {
+    st.fresh_iterations = last;
+  } else if (r.iterations > 2 * st.fresh_iterations + 2) {
+    st.stale = true;  // the kept hierarchy has drifted too far from the systems
+  }
+  ++st.served;
+  if (!keep) st.amg.reset();  // nothing kept: the hierarchy's memory goes back now
   return r;
+}
+
+SolveResult solve_amg(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s) {
+  AmgSolver amg;
+  return amg.solve(A, b, x, s);
 }
 
 }  // namespace isph::linalg

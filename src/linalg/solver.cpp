@@ -34,14 +34,31 @@ SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const Solve
   return solver.solve(A, b, x, s);
 }
 
-SolveResult Solver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s) {
+Solver::Solver() = default;
+Solver::~Solver() = default;
+Solver::Solver(const Solver& other) : bicgstab_(other.bicgstab_) {}
+Solver& Solver::operator=(const Solver& other) {
+  if (this != &other) {
+    bicgstab_ = other.bicgstab_;
+    amg_.reset();
+  }
+  return *this;
+}
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+SolveResult Solver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
+                          const RowSpace* space) {
   if (A.rows() == 0) return {0, 0.0, true};
   if (x.size() != b.size()) x = Vector::Zero(b.size());
   if (b.norm() == 0.0) {
     x.setZero();
     return {0, 0.0, true};
   }
-  if (s.preconditioner == Preconditioner::amg) return solve_amg(A, b, x, s);
+  if (s.preconditioner == Preconditioner::amg) {
+    if (!amg_) amg_ = std::make_unique<AmgSolver>();
+    return amg_->solve(A, b, x, s, space);
+  }
   if (s.type == SolverType::cg) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>> cg;
     return run(cg, A, b, x, s);
@@ -93,7 +110,10 @@ void CsrBuilder::finish_row(int i, int n) {
 void CsrBuilder::build(SparseMatrix& A, int ncols) const {
   const int n = static_cast<int>(count_.size());
   const int nnz = std::accumulate(count_.begin(), count_.end(), 0);
-  A.resize(n, ncols);
+  A.resize(n, ncols);  // keeps the storage
+  // When the storage must grow, 1/8 more than this step needs: the count creeps up by a
+  // few entries a step, and each growth is an allocation, a copy and new pages.
+  if (A.data().allocatedSize() < nnz) A.reserve(nnz + nnz / 8);
   A.resizeNonZeros(nnz);
   int* outer = A.outerIndexPtr();
   outer[0] = 0;

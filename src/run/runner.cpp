@@ -327,6 +327,7 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
     }
     if (sim.steps() == first_step + 1) sum.initial_volume = fluid_volume(sim.particles());  // first summation density
     iter_total += r.iterations;
+    sum.amg_setups += r.setups;
     sum.wall_contacts += r.wall_contacts;
     sum.max_iterations = std::max(sum.max_iterations, r.iterations);
     viscous_total += r.viscous_iterations;

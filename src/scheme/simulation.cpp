@@ -237,6 +237,7 @@ void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
   gather(unknown_of_, order);
   gather(column_, order);
   gather(near_wall_, order);
+  ++numbering_;  // a kept AMG hierarchy belongs to the old numbering
   // The Verlet list holds old indices: the next search starts it afresh.
   verlet_.offsets.clear();
   verlet_.indices.clear();
@@ -514,6 +515,11 @@ void Simulation<D>::solve_pressure(Real dt) {
     // index: a row's neighbours are visited cell by cell, so the solver reads its
     // vectors almost in order.
     for (const auto i : cells_.order()) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    if (keep_amg()) {
+      row_place_.resize(static_cast<std::size_t>(rows));
+      for (std::size_t i = 0; i < n; ++i)
+        if (is_unknown_[i]) row_place_[static_cast<std::size_t>(unknown_of_[i])] = static_cast<int>(i);
+    }
     // The column each particle's pressure enters: its own unknown, or for a dummy its
     // wall particle's (-1: Dirichlet p = 0 on the free surface, or no equation).
 #pragma omp parallel for schedule(static)
@@ -625,8 +631,12 @@ void Simulation<D>::solve_pressure(Real dt) {
   }
   {
     StageTimer timer(times_.solve);
-    const auto res = solver_.solve(A_, b_, x_, s_.solver);
+    // A kept AMG hierarchy stays valid in the particles' numbering, which changes only
+    // when they are renumbered (permute); the unknowns' own numbering changes every step.
+    const linalg::RowSpace space{&row_place_, static_cast<int>(n), numbering_};
+    const auto res = solver_.solve(A_, b_, x_, s_.solver, keep_amg() ? &space : nullptr);
     report_.iterations = res.iterations;
+    report_.setups = res.setups;
     report_.residual = res.residual;
     report_.converged = res.converged;
     report_.unknowns = static_cast<std::size_t>(A_.rows());

@@ -2,6 +2,9 @@
 // row-by-row CSR builder (include/isph/linalg/solver.hpp, amg.hpp).
 #include "isph/linalg/solver.hpp"
 
+#include "isph/linalg/amg.hpp"
+
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -436,6 +439,174 @@ TEST(AmgSolver, WarmStartImprovesOnTheLastSolution) {
   EXPECT_TRUE(rw.converged);
   EXPECT_LE(rw.residual, s.tolerance);
   EXPECT_LT(rw.iterations, rc.iterations);
+}
+
+// A system as a particle method's pressure solve sees it from step to step: the n x n
+// grid's 5-point operator (-div(c grad u), Dirichlet outside the grid) on the nodes that
+// are not in a "surface" strip of the given depth at the top (those are u = 0, dropped
+// from the system, as free-surface particles are), with the conductivity c = 1 + bump,
+// rows numbered in a shuffled order (the unknowns' numbering changes every step) and
+// `place` mapping each row to its grid node: the RowSpace of the grid's numbering.
+struct GridSystem {
+  SparseMatrix A;
+  Vector b;
+  std::vector<int> place;
+};
+
+GridSystem grid_system(int n, int surface_rows, Real bump, Real anisotropy, unsigned seed) {
+  std::vector<int> row_of(static_cast<std::size_t>(n * n), -1);
+  std::vector<int> nodes;
+  for (int j = 0; j < n - surface_rows; ++j)
+    for (int i = 0; i < n; ++i) nodes.push_back(j * n + i);
+  std::mt19937 gen(seed);
+  std::shuffle(nodes.begin(), nodes.end(), gen);
+  GridSystem g;
+  g.place = nodes;
+  for (std::size_t r = 0; r < nodes.size(); ++r) row_of[static_cast<std::size_t>(nodes[r])] = static_cast<int>(r);
+  auto c = [&](Real X, Real Y) { return 1.0 + bump * std::sin(4.0 * X + 1.0) * std::cos(3.0 * Y); };
+  CsrBuilder bld;
+  const int m = static_cast<int>(nodes.size());
+  bld.reset(std::vector<int>(static_cast<std::size_t>(m), 5));
+  g.b.resize(m);
+  for (int r = 0; r < m; ++r) {
+    const int node = nodes[static_cast<std::size_t>(r)], i = node % n, j = node / n;
+    const Real X = (i + 1.0) / (n + 1), Y = (j + 1.0) / (n + 1), hh = 1.0 / (n + 1);
+    int k = 0;
+    Real diag = 0.0;
+    // Face conductivities at the midpoints; the y faces weighted by the anisotropy.
+    const Real faces[4][3] = {{-1, 0, c(X - hh / 2, Y)}, {1, 0, c(X + hh / 2, Y)},
+                              {0, -1, anisotropy * c(X, Y - hh / 2)}, {0, 1, anisotropy * c(X, Y + hh / 2)}};
+    for (const auto& f : faces) {
+      diag += f[2];
+      const int ii = i + static_cast<int>(f[0]), jj = j + static_cast<int>(f[1]);
+      if (ii < 0 || ii >= n || jj < 0 || jj >= n) continue;  // Dirichlet outside the grid
+      const int col = row_of[static_cast<std::size_t>(jj * n + ii)];
+      if (col < 0) continue;  // a surface node: u = 0
+      bld.cols(r)[k] = col;
+      bld.vals(r)[k] = -f[2];
+      ++k;
+    }
+    bld.cols(r)[k] = r;
+    bld.vals(r)[k] = diag;
+    bld.finish_row_unsorted(r, k + 1);
+    g.b[r] = std::sin(5.0 * X) * Y + 0.5;
+  }
+  bld.build(g.A, m);
+  return g;
+}
+
+SolverSettings kept_amg_settings(int interval) {
+  SolverSettings s;
+  s.type = SolverType::cg;
+  s.preconditioner = Preconditioner::amg;
+  s.tolerance = 1e-8;
+  s.amg_setup_interval = interval;
+  return s;
+}
+
+TEST(AmgSolver, AKeptHierarchyPreconditionsTheNextSystems) {
+  // Six systems whose rows, numbering and coefficients change as a pressure system's do
+  // from step to step. With a set-up interval of 10 the first set-up serves all six; each
+  // solve reaches the tolerance on its own system, and its solution is the one a solve
+  // with a set-up of its own gives, within what the tolerance allows.
+  const int n = 48, N = n * n;
+  isph::linalg::AmgSolver kept, fresh;
+  const SolverSettings s = kept_amg_settings(10);
+  const SolverSettings every = kept_amg_settings(1);
+  int fresh_iterations = 0;
+  for (int step = 0; step < 6; ++step) {
+    const GridSystem g = grid_system(n, 2 + step % 3, 0.1 * step, 1.0, 11U + static_cast<unsigned>(step));
+    const isph::linalg::RowSpace space{&g.place, N, 7};
+    Vector x = Vector::Zero(g.b.size());
+    const auto r = kept.solve(g.A, g.b, x, s, &space);
+    Vector y = Vector::Zero(g.b.size());
+    const auto q = fresh.solve(g.A, g.b, y, every, &space);
+    std::printf("[ solver   ] kept hierarchy, system %d: %d iterations (own set-up: %d)\n", step, r.iterations,
+                q.iterations);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.residual, s.tolerance);
+    EXPECT_EQ(r.setups, step == 0 ? 1 : 0);
+    if (step == 0) fresh_iterations = r.iterations;
+    EXPECT_LE(r.iterations, 2 * fresh_iterations + 2);
+    // Both residuals are below 1e-8 |b|; the smallest eigenvalue of A is above 0.5 h^2
+    // pi^2 (the Dirichlet Laplacian's with c >= 0.5), so |x - y| <= 2e-8 |b| / lambda_min.
+    const Real hh = 1.0 / (n + 1), lambda_min = 0.5 * hh * hh * isph::pi * isph::pi;
+    EXPECT_LE((x - y).norm(), 2e-8 * g.b.norm() / lambda_min);
+  }
+  EXPECT_EQ(kept.setups(), 1);
+  EXPECT_EQ(fresh.setups(), 6);  // interval 1: a set-up for every solve
+}
+
+TEST(AmgSolver, ARenumberedSpaceOrAnIntervalSpentSetsUpAnew) {
+  const int n = 32, N = n * n;
+  isph::linalg::AmgSolver amg;
+  const SolverSettings s = kept_amg_settings(3);
+  const GridSystem g = grid_system(n, 2, 0.0, 1.0, 5U);
+  std::uint64_t numbering = 1;
+  std::vector<int> setups;
+  for (int step = 0; step < 5; ++step) {
+    if (step == 4) ++numbering;  // the particles were renumbered: the hierarchy is of the old numbering
+    const isph::linalg::RowSpace space{&g.place, N, numbering};
+    Vector x = Vector::Zero(g.b.size());
+    const auto r = amg.solve(g.A, g.b, x, s, &space);
+    EXPECT_TRUE(r.converged);
+    setups.push_back(r.setups);
+  }
+  // Solves 0-2 share a set-up (interval 3), solve 3 makes the next, solve 4 one for the
+  // new numbering.
+  EXPECT_EQ(setups, (std::vector<int>{1, 0, 0, 1, 1}));
+  // Without a space nothing is kept.
+  Vector x = Vector::Zero(g.b.size());
+  EXPECT_EQ(amg.solve(g.A, g.b, x, s).setups, 1);
+  x.setZero();
+  EXPECT_EQ(amg.solve(g.A, g.b, x, s).setups, 1);
+}
+
+TEST(AmgSolver, ASystemTheKeptHierarchyCannotCarryIsSolvedWithItsOwn) {
+  // The hierarchy of an isotropic system preconditions a strongly anisotropic one badly
+  // (its coarse grids do not follow the strong direction). Within an iteration limit that
+  // a solve with its own set-up meets and one with the kept hierarchy does not, the solve
+  // is repeated from its start with a set-up of its own, and converges.
+  const int n = 48, N = n * n;
+  SolverSettings s = kept_amg_settings(10);
+  const GridSystem iso = grid_system(n, 2, 0.0, 1.0, 3U);
+  const GridSystem aniso = grid_system(n, 2, 0.0, 1e-3, 4U);
+  // The iterations each needs with a set-up of its own, and the anisotropic one with the
+  // isotropic hierarchy (no limit).
+  int own = 0, carried = 0;
+  {
+    const isph::linalg::RowSpace si{&iso.place, N, 0}, sa{&aniso.place, N, 0};
+    isph::linalg::AmgSolver a;
+    Vector x = Vector::Zero(aniso.b.size());
+    own = a.solve(aniso.A, aniso.b, x, s, &sa).iterations;
+    isph::linalg::AmgSolver b;
+    Vector y = Vector::Zero(iso.b.size());
+    ASSERT_TRUE(b.solve(iso.A, iso.b, y, s, &si).converged);
+    Vector z = Vector::Zero(aniso.b.size());
+    const auto r = b.solve(aniso.A, aniso.b, z, s, &sa);
+    ASSERT_EQ(r.setups, 0);
+    carried = r.iterations;
+    // It converged, with more than twice the iterations (plus two) of the solve after the
+    // set-up: the hierarchy is stale, and the next solve sets up anew.
+    ASSERT_TRUE(r.converged);
+    Vector w = Vector::Zero(iso.b.size());
+    EXPECT_EQ(b.solve(iso.A, iso.b, w, s, &si).setups, 1);
+  }
+  std::printf("[ solver   ] anisotropic system: %d iterations with its own set-up, %d with the isotropic one\n",
+              own, carried);
+  ASSERT_LT(own + 2, carried);
+  s.max_iterations = own + 1;
+  isph::linalg::AmgSolver amg;
+  const isph::linalg::RowSpace si{&iso.place, N, 0}, sa{&aniso.place, N, 0};
+  Vector y = Vector::Zero(iso.b.size());
+  ASSERT_TRUE(amg.solve(iso.A, iso.b, y, s, &si).converged);
+  Vector z = Vector::Zero(aniso.b.size());
+  const auto r = amg.solve(aniso.A, aniso.b, z, s, &sa);
+  EXPECT_EQ(r.setups, 1);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.residual, s.tolerance);
+  EXPECT_EQ(r.iterations, s.max_iterations + own);  // the failed try's iterations count too
+  EXPECT_EQ(amg.setups(), 2);
 }
 
 TEST(OwnBicgstab, FollowsEigensRecurrence) {

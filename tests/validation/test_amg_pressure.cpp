@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "isph/case/case.hpp"
 #include "isph/scheme/simulation.hpp"
@@ -84,4 +86,58 @@ TEST(AmgPressure, SameFirstStepAsBicgstabJacobi) {
   std::printf("[ amg      ] max |p_amg - p_ref| = %.3e Pa (bound %.3e) of max |p| = %.4g Pa\n", dmax, bound, pmax);
   EXPECT_GT(pmax, 1000.0);  // a pressure field, not two zeros
   EXPECT_LE(dmax, bound);
+}
+
+TEST(AmgPressure, AKeptHierarchyServesTheStepsBetweenRenumberings) {
+  // pressure.amg_setup_interval = 10 against a set-up every step, 60 steps of the coarse
+  // dam break with the particles renumbered every 25 steps. The kept hierarchy serves up
+  // to ten steps but never across a renumbering (steps 25 and 50 set up anew), every
+  // solve meets the tolerance, and the two runs stay the same flow: each solve is within
+  // cond(A) tol = 738 x 1e-8 = 7.4e-6 of the exact pressure (relative), and over 60 steps
+  // the runs may part by a few times that, far below 1e-4.
+  const auto c = dam_break();
+  auto run = [&](int interval, std::int64_t* setups) {
+    auto s = c.scheme;
+    s.solver.type = linalg::SolverType::cg;
+    s.solver.preconditioner = linalg::Preconditioner::amg;
+    s.solver.tolerance = 1e-8;
+    s.solver.amg_setup_interval = interval;
+    s.reorder_interval = 25;
+    Simulation<2> sim(c.scene.particles, c.scene.bodies, s);
+    std::vector<int> setup_steps;
+    for (int k = 0; k < 60; ++k) {
+      const auto r = sim.advance(sim.stable_time_step());
+      EXPECT_TRUE(r.converged) << "step " << k;
+      *setups += r.setups;
+      if (r.setups > 0) setup_steps.push_back(k);
+    }
+    return std::make_pair(std::move(sim), setup_steps);
+  };
+  std::int64_t kept_setups = 0, every_setups = 0;
+  auto [kept, steps] = run(10, &kept_setups);
+  auto [every, all_steps] = run(1, &every_setups);
+  std::printf("[ amg      ] 60 steps: %lld set-ups with interval 10, %lld with interval 1\n",
+              static_cast<long long>(kept_setups), static_cast<long long>(every_setups));
+  EXPECT_EQ(every_setups, static_cast<std::int64_t>(all_steps.size()));
+  EXPECT_GE(kept_setups, 6);
+  EXPECT_LE(kept_setups, 15);
+  EXPECT_LT(3 * kept_setups, every_setups);
+  // Renumbered before steps 25 and 50 (reorder_particles runs at the start of the step).
+  for (const int k : {25, 50}) EXPECT_NE(std::find(steps.begin(), steps.end(), k), steps.end()) << "step " << k;
+  // Between set-ups no more than ten steps.
+  for (std::size_t a = 1; a < steps.size(); ++a) EXPECT_LE(steps[a] - steps[a - 1], 10);
+  ASSERT_EQ(kept.particles().size(), every.particles().size());
+  // Particle by particle through the ids (the two runs' renumberings may order them apart).
+  const auto& P = kept.particles();
+  const auto& Q = every.particles();
+  std::vector<std::size_t> at(Q.size());
+  for (std::size_t i = 0; i < Q.size(); ++i) at[static_cast<std::size_t>(Q.id[i])] = i;
+  Real pmax = 0.0, dp = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::size_t j = at[static_cast<std::size_t>(P.id[i])];
+    pmax = std::max(pmax, std::abs(Q.p[j]));
+    dp = std::max(dp, std::abs(P.p[i] - Q.p[j]));
+  }
+  std::printf("[ amg      ] after 60 steps: max |p| %.4g Pa, largest difference %.3g Pa (%.2e)\n", pmax, dp, dp / pmax);
+  EXPECT_LT(dp, 1e-4 * pmax);
 }

@@ -5,6 +5,8 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Sparse>
 #pragma GCC diagnostic pop
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,13 +29,30 @@ struct SolverSettings {
   Preconditioner preconditioner = Preconditioner::jacobi;
   Real tolerance = 1e-3;  ///< on the normalised residual |b - A x| / |b|
   int max_iterations = 1000;
+  /// With Preconditioner::amg and a RowSpace: one BoomerAMG set-up serves up to this many
+  /// solves (1: a set-up for every solve). See AmgSolver.
+  int amg_setup_interval = 1;
 };
 
 struct SolveResult {
   int iterations = 0;
   Real residual = 0.0;  ///< |b - A x| / |b| of the returned x
   bool converged = false;
+  int setups = 0;  ///< preconditioner set-ups this solve made (AMG; 0 when it reused an earlier one)
 };
+
+/// Where the rows of a system sit in a larger numbering that stays fixed from one solve to
+/// the next while the set of rows changes (a particle method's unknowns: the particles
+/// minus those on the free surface). A preconditioner set up for one system stays a valid
+/// one for the next in that numbering; the rows outside the system are decoupled there
+/// (x = 0).
+struct RowSpace {
+  const std::vector<int>* place = nullptr;  ///< place[r]: the index of row r in the space (all distinct)
+  int size = 0;                             ///< the size of the space
+  std::uint64_t numbering = 0;              ///< changes whenever the space is renumbered
+};
+
+class AmgSolver;
 
 /// BiCGSTAB with Jacobi preconditioning, the project's own (src/linalg/bicgstab.cpp): the
 /// same recurrence and stopping test as Eigen's, in one OpenMP region with fused vector
@@ -56,10 +75,21 @@ class BicgstabJacobi {
 /// recurrence. An object keeps the solvers' work space from one solve to the next.
 class Solver {
  public:
-  SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
+  Solver();
+  ~Solver();
+  /// A copy starts without a kept AMG hierarchy (the next AMG solve sets one up).
+  Solver(const Solver& other);
+  Solver& operator=(const Solver& other);
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+  /// `space`, if given, lets the AMG preconditioner be kept between solves
+  /// (settings.amg_setup_interval); the other solvers ignore it.
+  SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
+                    const RowSpace* space = nullptr);
 
  private:
   BicgstabJacobi bicgstab_;
+  std::unique_ptr<AmgSolver> amg_;  ///< made on the first AMG solve
 };
 
 /// One solve with a fresh Solver (tests and one-off solves).

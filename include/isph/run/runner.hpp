@@ -39,6 +39,7 @@ struct RunSummary {
   double output_seconds = 0.0;
   int max_iterations = 0;
   double mean_iterations = 0.0;
+  std::int64_t amg_setups = 0;  ///< multigrid set-ups of the pressure solves (pressure.preconditioner = amg)
   /// The implicit viscous solve (both components together per step); 0 with the explicit step.
   int max_viscous_iterations = 0;
   double mean_viscous_iterations = 0.0;

@@ -19,6 +19,7 @@ struct StepReport {
   int iterations = 0;
   Real residual = 0.0;
   bool converged = true;
+  int setups = 0;  ///< AMG set-ups of the pressure solve (0 when it kept the last one's)
   std::size_t unknowns = 0;
   std::size_t free_surface = 0;  ///< fluid particles flagged free surface
   Real p_background = 0.0;
@@ -243,7 +244,14 @@ class Simulation {
   /// column that several members of a wall group couple to is summed in place.
   std::vector<std::vector<int>> slots_;
   linalg::SparseMatrix A_;  ///< rows in assembly order, not sorted: no sparse-sparse expressions on it
-  linalg::Solver solver_;  ///< keeps its work vectors from step to step
+  linalg::Solver solver_;  ///< keeps its work vectors (and an AMG hierarchy) from step to step
+  /// The particle of each unknown, and a counter that permute() advances: the numbering in
+  /// which a kept AMG hierarchy stays valid (pressure.amg_setup_interval).
+  std::vector<int> row_place_;
+  std::uint64_t numbering_ = 0;
+  [[nodiscard]] bool keep_amg() const {
+    return s_.solver.preconditioner == linalg::Preconditioner::amg && s_.solver.amg_setup_interval > 1;
+  }
   linalg::Vector b_, x_;
   ImplicitViscosity<D> viscous_;
   StepReport report_;
