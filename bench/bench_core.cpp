@@ -53,7 +53,7 @@ struct Pairs {
     isph::CellList<2> cells;
     cells.build(scene.particles.x, support);
     cells.neighbors(scene.particles.x, nl);
-    isph::compute_pairs<2>(k, scene.particles.x, nl, isph::Periodicity<2>{}, pc);
+    isph::compute_pairs<2>(k, scene.particles.x, nl, isph::Periodicity<2>{}, scene.particles.m, pc, rho);
     const std::size_t n = scene.particles.size();
     v.resize(n);
     p.resize(n);
@@ -62,7 +62,6 @@ struct Pairs {
       v[i] = isph::Vec<2>(std::sin(40.0 * x.y()), x.x() * x.y());
       p[i] = 1260.0 * 9.81 * (1.0 - x.y());
     }
-    isph::ops::summation_density<2>(pc, scene.particles.m, nl, rho);
     all.assign(n, 1);
   }
   [[nodiscard]] std::int64_t particles() const { return static_cast<std::int64_t>(scene.particles.size()); }
@@ -85,13 +84,16 @@ void Neighbors(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(nl.pairs());
 }
 
-// Kernel values, gradients and the Eq. 12/13 factor of every pair, once per step.
+// Kernel values, gradients and the Eq. 12/13 factor of every pair, once per step, with
+// the summation density of Eq. 8 (the step's form of it).
 void PairKernels(benchmark::State& state) {
   Pairs s(state.range(0));
-  isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.pc);
+  std::vector<double> rho;
+  isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.scene.particles.m, s.pc, rho);
   for (auto _ : state) {
-    isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.pc);
-    benchmark::DoNotOptimize(s.pc.w.data());
+    isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.scene.particles.m, s.pc, rho);
+    benchmark::DoNotOptimize(s.pc.g.data());
+    benchmark::DoNotOptimize(rho.data());
   }
   state.SetItemsProcessed(state.iterations() * s.particles());
 }
@@ -103,18 +105,6 @@ void SummationDensity(benchmark::State& state) {
   isph::ops::summation_density<2>(s.k, s.scene.particles.x, s.scene.particles.m, s.nl, rho);
   for (auto _ : state) {
     isph::ops::summation_density<2>(s.k, s.scene.particles.x, s.scene.particles.m, s.nl, rho);
-    benchmark::DoNotOptimize(rho.data());
-  }
-  state.SetItemsProcessed(state.iterations() * s.particles());
-}
-
-// Eq. 8 from the pair cache (the step's form).
-void SummationDensityCached(benchmark::State& state) {
-  Pairs s(state.range(0));
-  std::vector<double> rho;
-  isph::ops::summation_density<2>(s.pc, s.scene.particles.m, s.nl, rho);
-  for (auto _ : state) {
-    isph::ops::summation_density<2>(s.pc, s.scene.particles.m, s.nl, rho);
     benchmark::DoNotOptimize(rho.data());
   }
   state.SetItemsProcessed(state.iterations() * s.particles());
@@ -316,8 +306,6 @@ BENCHMARK(PairKernels)->Apply(sizes);
 BENCHMARK(PairKernels)->Apply(million);
 BENCHMARK(SummationDensity)->Apply(sizes);
 BENCHMARK(SummationDensity)->Apply(million);
-BENCHMARK(SummationDensityCached)->Apply(sizes);
-BENCHMARK(SummationDensityCached)->Apply(million);
 BENCHMARK(VelocityDivergence)->Apply(sizes);
 BENCHMARK(VelocityDivergence)->Apply(million);
 BENCHMARK(ViscousAcceleration)->Apply(sizes);

@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <utility>
 
 #include "isph/case/case.hpp"
 #include "isph/core/error.hpp"
@@ -182,12 +183,13 @@ int main(int argc, char** argv) {
         sets.push_back("discretisation.spacing=" + std::to_string(dx));
         params = isph::load_case(bench_case, sets);
       }
-      const auto setup = isph::build_case(params);
+      auto setup = isph::build_case(params);
       isph::RunOptions opt;
       opt.progress = false;
       opt.end_time = bench_time > 0.0 && bench_steps == 0 ? bench_time : setup.end_time;
       opt.max_steps = bench_steps;
-      const auto s = isph::run_case(setup, params, opt);
+      // The particles move into the run (the setup's copy would stay allocated beside it).
+      const auto s = isph::run_case(std::move(setup), params, opt);
       std::printf("case %s: %zu particles (%zu fluid, dx = %.4g m), %lld steps to t = %.4g s on %d threads\n",
                   setup.name.c_str(), s.particles, s.fluid, setup.scheme.dx, static_cast<long long>(s.steps),
                   s.end_time, omp_get_max_threads());
@@ -238,7 +240,7 @@ int main(int argc, char** argv) {
       out_dir = restart_dir;
     }
     const auto params = isph::load_case(case_name, sets);
-    const auto setup = isph::build_case(params);
+    auto setup = isph::build_case(params);
     isph::RunOptions opt;
     opt.restart = !restart_dir.empty();
     opt.out_dir = out_dir.empty() ? std::filesystem::path("out") / setup.name : std::filesystem::path(out_dir);
@@ -250,7 +252,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "isph: %s, %zu particles (%zu fluid), to t = %.4g s, output in %s\n", setup.name.c_str(),
                    setup.scene.particles.size(), setup.scene.particles.count(isph::Kind::fluid), setup.end_time,
                    opt.out_dir.c_str());
-    const auto s = isph::run_case(setup, params, opt);
+    const auto s = isph::run_case(std::move(setup), params, opt);  // the particles move into the run
     if (s.stopped) {
       std::fprintf(stderr, "isph: stopped by signal %d at t = %.6g s after %lld steps; the frames up to now are in %s\n",
                    static_cast<int>(received_signal), s.end_time, static_cast<long long>(s.steps), opt.out_dir.c_str());

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "isph/core/growth.hpp"
 #include "isph/linalg/solver.hpp"
 
 namespace isph::linalg {
@@ -59,7 +60,8 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
   const Eigen::Index n = A.rows();
   if (!A.isCompressed()) throw std::invalid_argument("BicgstabJacobi: the matrix must be compressed");
   const Eigen::Index nb = (n + block_rows - 1) / block_rows;
-  for (Vector* w : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_, &dinv_}) w->resize(n);
+  for (std::vector<Real>* w : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_, &dinv_})
+    resize_discarding(*w, static_cast<std::size_t>(n));
   partial_.resize(static_cast<std::size_t>(slots * nb));
 
   const int* outer = A.outerIndexPtr();

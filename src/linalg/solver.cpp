@@ -1,9 +1,11 @@
 #include "isph/linalg/solver.hpp"
 
+#include "isph/core/growth.hpp"
 #include "isph/linalg/amg.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 
 namespace isph::linalg {
@@ -68,14 +70,23 @@ SolveResult Solver::solve(const SparseMatrix& A, const Vector& b, Vector& x, con
   return run(bicg, A, b, x, s);
 }
 
-void CsrBuilder::reset(const std::vector<int>& capacity) {
+void CsrBuilder::reset(const std::vector<int>& capacity, int ncols, SparseMatrix& A) {
   const std::size_t n = capacity.size();
   start_.resize(n + 1);
   start_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + capacity[i];
   count_.assign(n, 0);
-  cols_.resize(static_cast<std::size_t>(start_[n]));
-  vals_.resize(static_cast<std::size_t>(start_[n]));
+  const int total = start_[n];
+  A.resize(static_cast<Eigen::Index>(n), ncols);  // no entries; the storage stays
+  // As resize_discarding (core/growth.hpp): when the storage must grow, the old one is
+  // given back first and the new one has 1/8 to spare.
+  if (A.data().allocatedSize() < total) {
+    A.data().squeeze();  // of size 0 after resize: frees the storage
+    A.reserve(total + total / 8);
+  }
+  A.resizeNonZeros(total);
+  cols_ = A.innerIndexPtr();
+  vals_ = A.valuePtr();
 }
 
 void CsrBuilder::finish_row(int i, int n) {
@@ -107,22 +118,27 @@ void CsrBuilder::finish_row(int i, int n) {
   count_[i] = w;
 }
 
-void CsrBuilder::build(SparseMatrix& A, int ncols) const {
+void CsrBuilder::build(SparseMatrix& A) {
   const int n = static_cast<int>(count_.size());
-  const int nnz = std::accumulate(count_.begin(), count_.end(), 0);
-  A.resize(n, ncols);  // keeps the storage
-  // When the storage must grow, 1/8 more than this step needs: the count creeps up by a
-  // few entries a step, and each growth is an allocation, a copy and new pages.
-  if (A.data().allocatedSize() < nnz) A.reserve(nnz + nnz / 8);
-  A.resizeNonZeros(nnz);
   int* outer = A.outerIndexPtr();
+  int* inner = A.innerIndexPtr();
+  Real* val = A.valuePtr();
+  // In row order, each row to the end of the one before: a row's new place ends before
+  // the next row's slots begin, and the rows before it have already moved, so nothing
+  // is overwritten before it is read (one thread: in parallel that would not hold).
+  int w = 0;
   outer[0] = 0;
-  for (int i = 0; i < n; ++i) outer[i + 1] = outer[i] + count_[i];
-#pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    std::copy_n(cols_.data() + start_[i], count_[i], A.innerIndexPtr() + outer[i]);
-    std::copy_n(vals_.data() + start_[i], count_[i], A.valuePtr() + outer[i]);
+    if (start_[i] != w) {
+      std::memmove(inner + w, inner + start_[i], sizeof(int) * static_cast<std::size_t>(count_[i]));
+      std::memmove(val + w, val + start_[i], sizeof(Real) * static_cast<std::size_t>(count_[i]));
+    }
+    w += count_[i];
+    outer[i + 1] = w;
   }
+  A.resizeNonZeros(w);  // fewer than reserved: the storage stays
+  cols_ = nullptr;
+  vals_ = nullptr;
 }
 
 }  // namespace isph::linalg

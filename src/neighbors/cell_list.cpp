@@ -1,5 +1,7 @@
 #include "isph/neighbors/cell_list.hpp"
 
+#include "isph/core/growth.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -153,6 +155,9 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
     buffers_.resize(static_cast<std::size_t>(omp_get_num_threads()));
     auto& buf = buffers_[static_cast<std::size_t>(omp_get_thread_num())];
     buf.clear();
+    // Room for this thread's share of the last list and 1/8 more, so that the appends
+    // below rarely grow the buffer (growing, a vector doubles its storage).
+    buf.reserve(out.indices.size() / buffers_.size() + out.indices.size() / (8 * buffers_.size()));
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const auto before = buf.size();
@@ -181,7 +186,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
     }
   }
   for (std::int64_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
-  out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
+  resize_discarding(out.indices, static_cast<std::size_t>(out.offsets[n]));
   std::size_t w = 0;
   for (const auto& buf : buffers_) {
     std::copy(buf.begin(), buf.end(), out.indices.begin() + static_cast<std::ptrdiff_t>(w));

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include "isph/core/error.hpp"
 #include "isph/io/append_file.hpp"
@@ -132,9 +133,12 @@ Real fluid_volume(const Particles<2>& p) {
   return v;
 }
 
-RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunOptions& opt) {
+namespace {
+
+RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::Parameters& params,
+                         const RunOptions& opt) {
   const auto t_start = Clock::now();
-  Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
+  Simulation<2> sim(std::move(particles), c.scene.bodies, c.scheme);
   const std::clock_t cpu_start = std::clock();
   const Real end = opt.end_time >= 0.0 ? opt.end_time : c.end_time;
   const bool files = !opt.out_dir.empty();
@@ -445,6 +449,19 @@ RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunO
   sum.mean_viscous_iterations = sum.steps ? static_cast<double>(viscous_total) / static_cast<double>(sum.steps) : 0.0;
   sum.final_volume = fluid_volume(sim.particles());
   return sum;
+}
+
+}  // namespace
+
+RunSummary run_case(const CaseSetup& c, const io::Parameters& params, const RunOptions& opt) {
+  return run_case_with(c, c.scene.particles, params, opt);
+}
+
+RunSummary run_case(CaseSetup&& c, const io::Parameters& params, const RunOptions& opt) {
+  Particles<2> particles = std::move(c.scene.particles);
+  c.scene.particles = Particles<2>{};
+  particles.shrink_to_fit();
+  return run_case_with(c, std::move(particles), params, opt);
 }
 
 }  // namespace isph

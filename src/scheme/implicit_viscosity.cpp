@@ -56,7 +56,7 @@ void ImplicitViscosity<D>::assemble_rows(const F& factor, Real mu, Real dt, cons
     const auto i = static_cast<std::size_t>(particle_of_[r]);
     capacity_[r] = 1 + static_cast<int>(nl.end(i) - nl.begin(i));
   }
-  csr_.reset(capacity_);
+  csr_.reset(capacity_, rows, A_);
   mass_.resize(static_cast<std::size_t>(rows));
   boundary_.resize(static_cast<std::size_t>(rows));
 
@@ -92,7 +92,7 @@ void ImplicitViscosity<D>::assemble_rows(const F& factor, Real mu, Real dt, cons
     mass_[r] = m[i];
     boundary_[r] = dt * bnd;
   }
-  csr_.build(A_, rows);
+  csr_.build(A_);
 }
 
 template <int D>

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "isph/core/error.hpp"
+#include "isph/core/growth.hpp"
 #include "isph/operators/operators.hpp"
 
 namespace isph {
@@ -330,7 +331,7 @@ void Simulation<D>::find_neighbors() {
   const Real r2 = support * support;
   const bool wrap = s_.periodic.any();
   nl_.offsets.resize(static_cast<std::size_t>(n) + 1);
-  nl_.indices.resize(verlet_.indices.size());
+  resize_discarding(nl_.indices, verlet_.indices.size());
   verlet_keep_.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -357,10 +358,11 @@ template <int D>
 void Simulation<D>::update_neighbors() {
   find_neighbors();
   // The kernel of every pair once; the stages up to the correction read it.
-  std::visit([&](const auto& k) { compute_pairs<D>(k, p_.x, nl_, s_.periodic, pc_); }, kernel_);
+  // With the summation density of Eq. 8, which detect_free_surface() reads.
+  std::visit([&](const auto& k) { compute_pairs<D>(k, p_.x, nl_, s_.periodic, p_.m, pc_, p_.rho); }, kernel_);
   if (s_.viscous_wall == ViscousWall::extrapolated) {
-    beta_.resize(nl_.pairs());
-    offset_.resize(nl_.pairs());
+    resize_discarding(beta_, nl_.pairs());
+    resize_discarding(offset_, nl_.pairs());
     const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
@@ -418,7 +420,7 @@ Real Simulation<D>::wall_beta(std::size_t i, std::size_t j) const {
 
 template <int D>
 void Simulation<D>::detect_free_surface() {
-  ops::summation_density<D>(pc_, p_.m, nl_, p_.rho);
+  // p_.rho is Eq. 8's summation density, computed with the pairs (update_neighbors).
   const Real limit = s_.free_surface_threshold * s_.rho0;
   const auto n = static_cast<std::int64_t>(p_.size());
 #pragma omp parallel for schedule(static)
@@ -544,7 +546,7 @@ void Simulation<D>::solve_pressure(Real dt) {
       }
       capacity_[unknown_of_[i]] = cap;
     }
-    csr_.reset(capacity_);
+    csr_.reset(capacity_, rows, A_);
     row_isolated_.assign(static_cast<std::size_t>(rows), 0);
     b_.resize(rows);
     x_.resize(rows);
@@ -624,7 +626,7 @@ void Simulation<D>::solve_pressure(Real dt) {
       x_[r] = p_.p[i];  // warm start from the last step's pressure
     }
     }
-    csr_.build(A_, rows);
+    csr_.build(A_);
     report_.free_surface = static_cast<std::size_t>(surface);
     closed_ = surface == 0;
     fix_closed_domain();
@@ -745,8 +747,8 @@ void Simulation<D>::correct(Real dt) {
       Vec<D> g = Vec<D>::Zero();
       for (auto q = nl_.begin(i); q < nl_.end(i); ++q) {
         const auto j = nl_.indices[q];
-        const Vec<D>& rij = pc_.r[q];
-        const Vec<D>& gw = pc_.gw[q];
+        const Vec<D> rij = pc_.r(static_cast<std::size_t>(i), j);
+        const Vec<D> gw = pc_.grad(static_cast<std::size_t>(q), rij);
         const Real Vj = p_.m[j] / rho_op_[j];
         M.noalias() -= Vj * rij * gw.transpose();
         g += (Vj * (p_.p[j] - p_.p[i])) * gw;
@@ -935,7 +937,7 @@ template <int D>
 typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>& centre) const {
   Load load;
   const std::size_t n = p_.size();
-  if (nl_.particles() != n || pc_.gw.size() != nl_.pairs()) return load;  // no step taken yet
+  if (nl_.particles() != n || pc_.g.size() != nl_.pairs()) return load;  // no step taken yet
   load_f_.resize(n);
   load_tq_.resize(n);
   load_tqv_.resize(n);
@@ -953,14 +955,15 @@ typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>&
       for (auto e = nl_.begin(i); e < nl_.end(i); ++e) {
         const auto j = static_cast<std::size_t>(nl_.indices[e]);
         if (is_fluid_[j] || p_.body[j] != body) continue;
-        const Vec<D>& g = pc_.gw[e];
+        const Vec<D> rij = pc_.r(static_cast<std::size_t>(i), j);
+        const Vec<D> g = pc_.grad(static_cast<std::size_t>(e), rij);
         // The pair forces of Eq. 10 and of the viscous term (Eq. 12, or Monaghan's form)
         // on fluid particle i from boundary particle j; the body feels the opposite. The
         // torque is taken at x_j: for Monaghan's central force the same as at x_i, for
         // Eq. 12 not (its pair force is not along r_ij).
         const Vec<D> on_i_pressure =
             -p_.m[i] * p_.m[j] * (p_.p[i] / (rho_op_[i] * rho_op_[i]) + p_.p[j] / (rho_op_[j] * rho_op_[j])) * g;
-        const Vec<D> on_i_visc = viscous_pair(i, j, pc_.r[e], g, pc_.f[e], extrapolated ? beta_[e] : 1.0,
+        const Vec<D> on_i_visc = viscous_pair(i, j, rij, g, pc_.f[e], extrapolated ? beta_[e] : 1.0,
                                               extrapolated ? offset_[e] : Vec<D>::Zero());
         const Vec<D> on_body = -(on_i_pressure + on_i_visc);
         f += on_body;

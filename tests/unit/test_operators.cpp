@@ -13,10 +13,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <type_traits>
 #include <vector>
 
 #include "isph/kernels/kernels.hpp"
 #include "isph/neighbors/cell_list.hpp"
+#include "isph/operators/pairs.hpp"
 
 namespace {
 
@@ -422,4 +425,86 @@ TEST(OperatorsTest, MonaghanViscousFormConservesAngularMomentum) {
   Real largest = 0.0;
   for (const auto& a : a_rigid) largest = std::max(largest, a.norm());
   EXPECT_LT(largest, 1e-12 * mu / L.rho0 * 2.0 / (L.dx * L.dx) * L.dx);
+}
+
+// The pair cache (operators/pairs.hpp) against the direct forms: on a jittered lattice
+// (every pair at its own distance) the density computed with the pairs, the cached
+// gradient and Eq. 12/13 factor, and the cached divergence, pressure gradient and both
+// viscous terms equal the direct evaluations to round-off (the cache evaluates the same
+// kernel through its branchless form, and grad W as g r_ij, so not bit for bit).
+TEST(OperatorsTest, PairCacheMatchesTheDirectForms) {
+  auto L = make_lattice(30, 0.01);
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<Real> jit(-0.2, 0.2);
+  for (auto& p : L.x) p += L.dx * Vec2(jit(gen), jit(gen));
+  isph::CellList<2> cl;
+  cl.build(L.x, 2.0 * L.h);
+  cl.neighbors(L.x, L.nl);
+  const CubicSpline<2> k{L.h};
+  isph::PairCache<2> pc;
+  std::vector<Real> rho_cached, rho;
+  isph::compute_pairs<2>(k, L.x, L.nl, isph::Periodicity<2>{}, L.m, pc, rho_cached);
+  ops::summation_density<2>(k, L.x, L.m, L.nl, rho);
+  ASSERT_EQ(rho_cached.size(), rho.size());
+  for (std::size_t i = 0; i < rho.size(); ++i) EXPECT_NEAR(rho_cached[i], rho[i], 1e-13 * rho[i]) << i;
+  // Per pair: grad W and f.
+  const Real eta2 = 0.01 * L.h * L.h;
+  Real gmax = 0.0, gerr = 0.0, ferr = 0.0, fmax = 0.0;
+  for (std::size_t i = 0; i < L.x.size(); ++i)
+    for (auto e = L.nl.begin(i); e < L.nl.end(i); ++e) {
+      const auto j = static_cast<std::size_t>(L.nl.indices[e]);
+      const Vec2 rij = L.x[i] - L.x[j];
+      EXPECT_EQ(pc.r(i, j), rij);
+      const Vec2 g = isph::grad_W<CubicSpline<2>, 2>(k, rij, rij.norm());
+      const Real f = rij.dot(g) / (rij.squaredNorm() + eta2);
+      gmax = std::max(gmax, g.norm());
+      fmax = std::max(fmax, std::abs(f));
+      gerr = std::max(gerr, (pc.grad(static_cast<std::size_t>(e), rij) - g).norm());
+      ferr = std::max(ferr, std::abs(pc.f[static_cast<std::size_t>(e)] - f));
+    }
+  std::printf("[ operators] pair cache against the direct forms: |grad| error %.2e of %.2e, f error %.2e of %.2e\n",
+              gerr, gmax, ferr, fmax);
+  EXPECT_LT(gerr, 1e-13 * gmax);
+  EXPECT_LT(ferr, 1e-13 * fmax);
+  // The operators over the cache against the direct ones, with a non-trivial field.
+  std::vector<Vec2> v(L.x.size());
+  std::vector<Real> p(L.x.size());
+  for (std::size_t i = 0; i < L.x.size(); ++i) {
+    v[i] = Vec2(std::sin(30.0 * L.x[i].y()), L.x[i].x() * L.x[i].y());
+    p[i] = 1000.0 * 9.81 * (1.0 - L.x[i].y());
+  }
+  auto close = [](const auto& a, const auto& b, const char* what) {
+    Real scale = 0.0, err = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(a[i])>, Real>) {
+        scale = std::max(scale, std::abs(b[i]));
+        err = std::max(err, std::abs(a[i] - b[i]));
+      } else {
+        scale = std::max(scale, b[i].norm());
+        err = std::max(err, (a[i] - b[i]).norm());
+      }
+    }
+    EXPECT_GT(scale, 0.0) << what;
+    EXPECT_LT(err, 1e-12 * scale) << what;
+  };
+  std::vector<Real> div_c, div_d;
+  ops::velocity_divergence<2>(pc, v, L.m, rho, L.nl, L.want, div_c);
+  ops::velocity_divergence<2>(k, L.x, v, L.m, rho, L.nl, L.want, div_d);
+  for (std::size_t i = 0; i < L.x.size(); ++i)
+    if (!L.want[i]) div_c[i] = div_d[i] = 0.0;
+  close(div_c, div_d, "divergence");
+  std::vector<Vec2> gp_c, gp_d;
+  ops::pressure_gradient<2>(pc, p, 0.0, L.m, rho, L.nl, L.want, gp_c);
+  ops::pressure_gradient<2>(k, L.x, p, 0.0, L.m, rho, L.nl, L.want, gp_d);
+  for (std::size_t i = 0; i < L.x.size(); ++i)
+    if (!L.want[i]) gp_c[i] = gp_d[i] = Vec2::Zero();
+  close(gp_c, gp_d, "pressure gradient");
+  std::vector<Vec2> vm_c(L.x.size(), Vec2::Zero()), vm_d(L.x.size(), Vec2::Zero());
+  ops::viscous_acceleration<2>(pc, 1e-3, v, L.m, rho, L.nl, L.want, vm_c);
+  ops::viscous_acceleration<2>(k, 1e-3, L.x, v, L.m, rho, L.nl, L.want, vm_d);
+  close(vm_c, vm_d, "viscous (Morris)");
+  std::vector<Vec2> vn_c(L.x.size(), Vec2::Zero()), vn_d(L.x.size(), Vec2::Zero());
+  ops::viscous_acceleration_monaghan<2>(pc, 1e-3, eta2, v, L.m, rho, L.nl, L.want, vn_c);
+  ops::viscous_acceleration_monaghan<2>(k, 1e-3, L.x, v, L.m, rho, L.nl, L.want, vn_d);
+  close(vn_c, vn_d, "viscous (Monaghan)");
 }

@@ -38,7 +38,8 @@ SparseMatrix poisson(int n, RowOrder order = RowOrder::sorted) {
   const int N = n * n;
   const bool sorted = order == RowOrder::sorted;
   CsrBuilder b;
-  b.reset(std::vector<int>(static_cast<std::size_t>(N), 6));
+  SparseMatrix A;
+  b.reset(std::vector<int>(static_cast<std::size_t>(N), 6), N, A);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int r = j * n + i;
@@ -61,8 +62,7 @@ SparseMatrix poisson(int n, RowOrder order = RowOrder::sorted) {
         b.finish_row_unsorted(r, k);
       }
     }
-  SparseMatrix A;
-  b.build(A, N);
+  b.build(A);
   return A;
 }
 
@@ -87,7 +87,8 @@ Vector smooth_solution(int n) {
 TEST(CsrBuilderTest, SortsALongScrambledRow) {
   const int n = 150, ncols = 60;
   CsrBuilder b;
-  b.reset({n});
+  SparseMatrix A;
+  b.reset({n}, ncols, A);
   std::vector<Real> expect(ncols, 0.0);
   for (int k = 0; k < n; ++k) {
     const int col = (k * 37 + 11) % ncols;  // every column two or three times, scrambled
@@ -97,8 +98,7 @@ TEST(CsrBuilderTest, SortsALongScrambledRow) {
     expect[static_cast<std::size_t>(col)] += val;
   }
   b.finish_row(0, n);
-  SparseMatrix A;
-  b.build(A, ncols);
+  b.build(A);
   ASSERT_EQ(A.nonZeros(), ncols);
   for (int k = 0; k < ncols; ++k) {
     EXPECT_EQ(A.innerIndexPtr()[k], k);
@@ -108,7 +108,8 @@ TEST(CsrBuilderTest, SortsALongScrambledRow) {
 
 TEST(CsrBuilderTest, SortsRowsAndMergesDuplicates) {
   CsrBuilder b;
-  b.reset({5, 3, 4, 2});
+  SparseMatrix A;
+  b.reset({5, 3, 4, 2}, 5, A);
   {  // row 0: unsorted with two duplicated columns
     const int cols[] = {3, 1, 3, 0, 1};
     const Real vals[] = {1.0, 2.0, 3.0, 4.0, 5.0};
@@ -133,8 +134,7 @@ TEST(CsrBuilderTest, SortsRowsAndMergesDuplicates) {
     b.vals(3)[1] = 0.75;
     b.finish_row(3, 2);
   }
-  SparseMatrix A;
-  b.build(A, 5);
+  b.build(A);
   ASSERT_EQ(A.rows(), 4);
   ASSERT_EQ(A.cols(), 5);
   ASSERT_EQ(A.nonZeros(), 3 + 2 + 0 + 1);
@@ -160,6 +160,49 @@ TEST(CsrBuilderTest, SortsRowsAndMergesDuplicates) {
   EXPECT_NEAR(y[1], 0.5 * 3 - 1.0 * 5, 1e-13);
   EXPECT_NEAR(y[2], 0.0, 1e-13);
   EXPECT_NEAR(y[3], 2.0 * 3, 1e-13);
+}
+
+TEST(CsrBuilderTest, ReassemblesInTheMatrixOwnStorage) {
+  // A matrix assembled again and again, as the pressure system is every step: the rows
+  // are built in the matrix's storage and closed up in place. A second matrix that fits
+  // the storage keeps it (no new allocation); one that does not gets new storage with room
+  // to spare. Every entry lands where a dense reference puts it, whatever the rows' moves.
+  CsrBuilder b;
+  SparseMatrix A;
+  auto assemble = [&](int rows, int cols, unsigned seed) {
+    std::mt19937 gen(seed);
+    std::uniform_int_distribution<int> cap_of(0, 9), col_of(0, cols - 1);
+    std::vector<int> cap(static_cast<std::size_t>(rows));
+    for (auto& c : cap) c = cap_of(gen);
+    b.reset(cap, cols, A);
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(rows, cols);
+    for (int r = 0; r < rows; ++r) {
+      const int len = cap[static_cast<std::size_t>(r)] == 0 ? 0 : 1 + cap_of(gen) % cap[static_cast<std::size_t>(r)];
+      for (int k = 0; k < len; ++k) {
+        const int c = col_of(gen);
+        const Real v = 0.25 * (r + 1) + 0.5 * k;
+        b.cols(r)[k] = c;
+        b.vals(r)[k] = v;
+        dense(r, c) += v;
+      }
+      b.finish_row(r, len);
+    }
+    b.build(A);
+    EXPECT_EQ(A.rows(), rows);
+    EXPECT_EQ(A.cols(), cols);
+    EXPECT_TRUE(A.isCompressed());
+    EXPECT_EQ((Eigen::MatrixXd(A) - dense).norm(), 0.0);
+  };
+  assemble(200, 50, 1);
+  const Real* first = A.valuePtr();
+  const auto room = A.data().allocatedSize();
+  assemble(150, 40, 2);  // fits: the same storage
+  EXPECT_EQ(A.valuePtr(), first);
+  EXPECT_EQ(A.data().allocatedSize(), room);
+  assemble(600, 80, 3);  // does not fit: new storage, with an eighth to spare
+  EXPECT_GE(A.data().allocatedSize(), room);
+  assemble(100, 30, 4);
+  EXPECT_EQ(Eigen::MatrixXd(A).rows(), 100);
 }
 
 TEST(CsrBuilderTest, PoissonMatrixStructure) {
@@ -316,7 +359,8 @@ INSTANTIATE_TEST_SUITE_P(Krylov, SolverTest,
 SparseMatrix convection_diffusion(int n, bool scaled_rows = true) {
   const int N = n * n;
   CsrBuilder b;
-  b.reset(std::vector<int>(static_cast<std::size_t>(N), 5));
+  SparseMatrix A;
+  b.reset(std::vector<int>(static_cast<std::size_t>(N), 5), N, A);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int r = j * n + i;
@@ -334,8 +378,7 @@ SparseMatrix convection_diffusion(int n, bool scaled_rows = true) {
       if (j + 1 < n) put(r + n, -c);
       b.finish_row(r, k);
     }
-  SparseMatrix A;
-  b.build(A, N);
+  b.build(A);
   return A;
 }
 
@@ -466,7 +509,7 @@ GridSystem grid_system(int n, int surface_rows, Real bump, Real anisotropy, unsi
   auto c = [&](Real X, Real Y) { return 1.0 + bump * std::sin(4.0 * X + 1.0) * std::cos(3.0 * Y); };
   CsrBuilder bld;
   const int m = static_cast<int>(nodes.size());
-  bld.reset(std::vector<int>(static_cast<std::size_t>(m), 5));
+  bld.reset(std::vector<int>(static_cast<std::size_t>(m), 5), m, g.A);
   g.b.resize(m);
   for (int r = 0; r < m; ++r) {
     const int node = nodes[static_cast<std::size_t>(r)], i = node % n, j = node / n;
@@ -491,7 +534,7 @@ GridSystem grid_system(int n, int surface_rows, Real bump, Real anisotropy, unsi
     bld.finish_row_unsorted(r, k + 1);
     g.b[r] = std::sin(5.0 * X) * Y + 0.5;
   }
-  bld.build(g.A, m);
+  bld.build(g.A);
   return g;
 }
 

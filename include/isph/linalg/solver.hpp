@@ -66,7 +66,9 @@ class BicgstabJacobi {
   SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
 
  private:
-  Vector r_, r0_, p_, v_, s_, t_, y_, z_, dinv_;
+  // Plain arrays, not Eigen vectors: an Eigen vector reallocates at every change of size,
+  // and the number of unknowns changes every step.
+  std::vector<Real> r_, r0_, p_, v_, s_, t_, y_, z_, dinv_;
   std::vector<Real> partial_;
 };
 
@@ -97,24 +99,32 @@ SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const Solve
 
 /// Builds a row-major matrix row by row without triplets: each row's entries are
 /// written into its own slots, sorted and merged, so rows can be filled in parallel.
+/// The slots are the matrix's own storage: reset() sizes it for every row's capacity,
+/// build() closes the rows up in place, so a matrix assembled every step takes one copy
+/// of its entries, not two (a separate scratch array and the compacted copy of it were
+/// 12 bytes an entry each: 160 MB at 300k particles).
 class CsrBuilder {
  public:
-  /// Reserves `capacity[i]` entries for row i.
-  void reset(const std::vector<int>& capacity);
-  /// Row i's scratch slots; the caller writes up to capacity[i] (col, value) pairs.
-  int* cols(int i) { return cols_.data() + start_[i]; }
-  Real* vals(int i) { return vals_.data() + start_[i]; }
+  /// Makes A a rows x ncols matrix (rows = capacity.size()) with room for capacity[i]
+  /// entries in row i, in its storage (grown by 1/8 when it must grow, kept otherwise).
+  /// A holds no matrix until build().
+  void reset(const std::vector<int>& capacity, int ncols, SparseMatrix& A);
+  /// Row i's slots; the caller writes up to capacity[i] (col, value) pairs.
+  int* cols(int i) { return cols_ + start_[i]; }
+  Real* vals(int i) { return vals_ + start_[i]; }
   /// Sorts row i by column, merges duplicates and records its length n.
   void finish_row(int i, int n);
   /// Records the length n of row i as written: for a caller whose row has no duplicate
   /// column and that needs no column order (the matrix-vector product does not).
   void finish_row_unsorted(int i, int n) { count_[i] = n; }
-  /// Compacts into A (resized to rows x cols).
-  void build(SparseMatrix& A, int ncols) const;
+  /// Closes up the rows of A, the matrix of the last reset(), in place: A is then a
+  /// compressed matrix of the recorded rows.
+  void build(SparseMatrix& A);
 
  private:
-  std::vector<int> start_, count_, cols_;
-  std::vector<Real> vals_;
+  std::vector<int> start_, count_;
+  int* cols_ = nullptr;  ///< A's storage between reset() and build()
+  Real* vals_ = nullptr;
 };
 
 }  // namespace isph::linalg

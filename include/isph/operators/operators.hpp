@@ -186,20 +186,6 @@ void laplacian(const K& kernel, const std::vector<Vec<D>>& x, const std::vector<
 // ---------------------------------------------------------------------------------
 // The same formulas over a step's pair cache (pairs.hpp): what the time step uses.
 
-/// Eq. 8 with f = rho, from the cache.
-template <int D>
-void summation_density(const PairCache<D>& pc, const std::vector<Real>& m, const NeighborList& nl,
-                       std::vector<Real>& rho_out) {
-  const auto n = static_cast<std::int64_t>(nl.particles());
-  rho_out.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Real s = m[i] * pc.w0;
-    for (auto k = nl.begin(i); k < nl.end(i); ++k) s += m[nl.indices[k]] * pc.w[k];
-    rho_out[i] = s;
-  }
-}
-
 /// Eq. 11 from the cache (see the direct form above for want and only_from).
 template <int D>
 void velocity_divergence(const PairCache<D>& pc, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
@@ -215,7 +201,7 @@ void velocity_divergence(const PairCache<D>& pc, const std::vector<Vec<D>>& v, c
     for (auto k = nl.begin(i); k < nl.end(i); ++k) {
       const auto j = nl.indices[k];
       if (!all && !(*only_from)[j]) continue;
-      s += m[j] * (v[i] - v[j]).dot(pc.gw[k]);
+      s += m[j] * (v[i] - v[j]).dot(pc.grad(static_cast<std::size_t>(k), pc.r(static_cast<std::size_t>(i), j)));
     }
     div_out[i] = -s / rho[i];
   }
@@ -249,7 +235,8 @@ void viscous_acceleration_monaghan(const PairCache<D>& pc, Real mu, Real eta2, c
   add_pair_sums<D>(nl, want, acc, [&](std::size_t i, std::size_t j, std::size_t k) {
     const Real b = beta ? (*beta)[k] : 1.0;
     const Vec<D> dv = offset ? Vec<D>(v[i] - v[j] - (*offset)[k]) : Vec<D>(v[i] - v[j]);
-    return monaghan_pair<D>(b * mu * m[j] / (rho[i] * rho[j]), pc.r[k], pc.gw[k], eta2, dv);
+    const Vec<D> rij = pc.r(i, j);
+    return monaghan_pair<D>(b * mu * m[j] / (rho[i] * rho[j]), rij, pc.grad(k, rij), eta2, dv);
   });
 }
 
@@ -267,7 +254,8 @@ void pressure_gradient(const PairCache<D>& pc, const std::vector<Real>& p, Real 
     const Real pi_ = (p[i] + p_background) / (rho[i] * rho[i]);
     for (auto k = nl.begin(i); k < nl.end(i); ++k) {
       const auto j = nl.indices[k];
-      s += (m[j] * (pi_ + (p[j] + p_background) / (rho[j] * rho[j]))) * pc.gw[k];
+      s += (m[j] * (pi_ + (p[j] + p_background) / (rho[j] * rho[j]))) *
+           pc.grad(static_cast<std::size_t>(k), pc.r(static_cast<std::size_t>(i), j));
     }
     out[i] = s;
   }

@@ -1,12 +1,15 @@
 #pragma once
-// The geometry of every neighbour pair of a step, computed once: the separation (nearest
-// image along periodic axes), the kernel, its gradient and the factor of Eq. 12 and 13.
+// The kernel of every neighbour pair of a step, computed once: the factor of its gradient
+// and the factor of Eq. 12 and 13, 16 bytes a pair; the separations (nearest image along
+// periodic axes) are recomputed from the positions the cache keeps, and W itself, which
+// only the summation density (Eq. 8) needs, goes into that sum in the same pass.
 // Every operator of the step reads it instead of evaluating the kernel again; the
 // operators of operators.hpp that take a kernel and positions are the same formulas
 // evaluated directly (kept for probes and as the tests' reference).
 #include <cmath>
 #include <vector>
 
+#include "isph/core/growth.hpp"
 #include "isph/kernels/kernels.hpp"
 #include "isph/neighbors/cell_list.hpp"
 #include "isph/neighbors/periodic.hpp"
@@ -15,22 +18,37 @@ namespace isph {
 
 template <int D>
 struct PairCache {
-  std::vector<Vec<D>> r;   ///< x_i - x_j (nearest image)
-  std::vector<Real> w;     ///< W_ij
-  std::vector<Vec<D>> gw;  ///< grad_i W_ij
-  std::vector<Real> f;     ///< r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2), Eq. 12 and 13
-  Real w0 = 0.0;           ///< W(0), the particle's own term of Eq. 8
+  /// The positions the pairs were computed at: r_ij is recomputed from them where it is
+  /// needed, the same subtraction (and nearest image) as here, so the same bits, and a
+  /// query after the particles have moved (Simulation::load_on_body) still sees the
+  /// step's geometry. 16 bytes a particle instead of 16 a pair.
+  std::vector<Vec<D>> x;
+  std::vector<Real> g;  ///< (dW/dr) / |r_ij|, zero for coincident particles: grad_i W_ij = g r_ij
+  std::vector<Real> f;  ///< r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2), Eq. 12 and 13
+  Real w0 = 0.0;        ///< W(0), the particle's own term of Eq. 8
+  Periodicity<D> periodic;
+
+  /// x_i - x_j (nearest image) at the cached positions.
+  [[nodiscard]] Vec<D> r(std::size_t i, std::size_t j) const {
+    return periodic.any() ? periodic.nearest(x[i] - x[j]) : Vec<D>(x[i] - x[j]);
+  }
+  /// grad_i W_ij of pair k, whose separation is rij = r(i, j).
+  [[nodiscard]] Vec<D> grad(std::size_t k, const Vec<D>& rij) const { return g[k] * rij; }
 };
 
-/// Fills the cache for the pairs of `nl`, in its order (parallel, thread-count independent).
+/// Fills the cache for the pairs of `nl`, in its order (parallel, thread-count
+/// independent), and the summation density of Eq. 8 with f = rho, rho_i = m_i W(0) +
+/// sum_j m_j W_ij over the list (the sum of ops::summation_density, in the same order).
 template <int D, class K>
 void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const NeighborList& nl,
-                   const Periodicity<D>& periodic, PairCache<D>& out) {
+                   const Periodicity<D>& periodic, const std::vector<Real>& m, PairCache<D>& out,
+                   std::vector<Real>& rho) {
   const std::size_t np = nl.pairs();
-  out.r.resize(np);
-  out.w.resize(np);
-  out.gw.resize(np);
-  out.f.resize(np);
+  out.x = x;
+  out.periodic = periodic;
+  rho.resize(x.size());
+  resize_discarding(out.g, np);
+  resize_discarding(out.f, np);
   out.w0 = kernel.W(0.0);
   const Real eta2 = 0.01 * kernel.h * kernel.h;
   const auto n = static_cast<std::int64_t>(nl.particles());
@@ -42,33 +60,45 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
   const std::int64_t* off = nl.offsets.data();
   const std::int32_t* idx = nl.indices.data();
   const Vec<D>* xp = x.data();
-  Vec<D>* out_r = out.r.data();
-  Real* out_w = out.w.data();
-  Vec<D>* out_gw = out.gw.data();
+  const Real* mp = m.data();
+  Real* rho_p = rho.data();
+  const Real w0 = out.w0;
+  Real* out_g = out.g.data();
   Real* out_f = out.f.data();
-  // Two passes per particle: the separations (a gather through the neighbour indices),
-  // then the kernel of each, a loop without branches or indirection that the compiler
-  // turns into vector instructions.
-  Real* R = out_r->data();  // D reals per pair
-  Real* G = out_gw->data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Vec<D> xi = xp[i];
-    const auto b = off[i], end = off[i + 1];
-    for (auto e = b; e < end; ++e) out_r[e] = wrap ? periodic.nearest(xi - xp[idx[e]]) : Vec<D>(xi - xp[idx[e]]);
-    for (auto e = b; e < end; ++e) {
-      Real r2 = 0.0;
-      for (int d = 0; d < D; ++d) r2 += R[D * e + d] * R[D * e + d];
-      const Real r = std::sqrt(r2);
-      const KernelValue kv = k.eval_branchless(r);
-      out_w[e] = kv.w;
-      // grad_i W = dW/dr r_ij / r (zero for coincident particles), r_ij . grad W = r dW/dr,
-      // so f = r dW/dr / (r^2 + eta^2): both from the one division by r (r^2 + eta^2).
-      const Real s = r2 + eta2;
-      const Real inv = r > 0.0 ? 1.0 / (r * s) : 0.0;
-      const Real g = kv.dw * s * inv;
-      for (int d = 0; d < D; ++d) G[D * e + d] = g * R[D * e + d];
-      out_f[e] = kv.dw * r2 * inv;
+  // Three passes per particle: the squared separations (a gather through the neighbour
+  // indices) into a scratch row; the kernel of each, a loop without branches or
+  // indirection that the compiler turns into vector instructions, which leaves W_ij in
+  // the row; the density sum over the row, in list order.
+#pragma omp parallel
+  {
+    std::vector<Real> row;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const Vec<D> xi = xp[i];
+      const auto b = off[i], end = off[i + 1];
+      if (row.size() < static_cast<std::size_t>(end - b)) row.resize(static_cast<std::size_t>(end - b));
+      Real* R2 = row.data() - b;  // indexed by pair
+      for (auto e = b; e < end; ++e) {
+        const Vec<D> rij = wrap ? periodic.nearest(xi - xp[idx[e]]) : Vec<D>(xi - xp[idx[e]]);
+        Real r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += rij[d] * rij[d];
+        R2[e] = r2;
+      }
+      for (auto e = b; e < end; ++e) {
+        const Real r2 = R2[e];
+        const Real r = std::sqrt(r2);
+        const KernelValue kv = k.eval_branchless(r);
+        R2[e] = kv.w;  // r^2 is not needed again
+        // grad_i W = dW/dr r_ij / r (zero for coincident particles), r_ij . grad W = r dW/dr,
+        // so f = r dW/dr / (r^2 + eta^2): both from the one division by r (r^2 + eta^2).
+        const Real s = r2 + eta2;
+        const Real inv = r > 0.0 ? 1.0 / (r * s) : 0.0;
+        out_g[e] = kv.dw * s * inv;
+        out_f[e] = kv.dw * r2 * inv;
+      }
+      Real sum = mp[i] * w0;
+      for (auto e = b; e < end; ++e) sum += mp[idx[e]] * R2[e];
+      rho_p[i] = sum;
     }
   }
 }

@@ -43,6 +43,23 @@ struct Particles {
 
   [[nodiscard]] std::size_t size() const { return x.size(); }
 
+  /// Gives back the storage that add()'s growth left unused (up to half of every array).
+  void shrink_to_fit() {
+    x.shrink_to_fit();
+    v.shrink_to_fit();
+    x0.shrink_to_fit();
+    m.shrink_to_fit();
+    rho.shrink_to_fit();
+    p.shrink_to_fit();
+    kind.shrink_to_fit();
+    body.shrink_to_fit();
+    mirror.shrink_to_fit();
+    free_surface.shrink_to_fit();
+    id.shrink_to_fit();
+    n0.shrink_to_fit();
+    n.shrink_to_fit();
+  }
+
   /// Appends one particle and returns its index.
   std::size_t add(const Vec<D>& pos, const Vec<D>& vel, Real mass, Real density, Kind k,
                   std::int32_t body_index = -1, std::int32_t mirror_index = -1,

@@ -1,0 +1,32 @@
+#pragma once
+// How the large arrays of a step grow. The pair arrays, the neighbour lists and the
+// pressure matrix are resized every step to sizes that creep up by a few entries at a
+// time; std::vector then doubles its storage, so after the second step up to half of the
+// largest arrays of a run was never used (measured: the pair cache of 6.05M pairs at
+// 300k particles held storage for 12.1M). These helpers grow by one eighth instead.
+#include <cstddef>
+#include <vector>
+
+namespace isph {
+
+/// Resizes v to n for an array whose contents the caller rewrites: when it must grow,
+/// the old storage is given back first (no moment with both) and the new one has n / 8
+/// to spare.
+template <class T, class A>
+void resize_discarding(std::vector<T, A>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T, A>().swap(v);
+    v.reserve(n + n / 8);
+  }
+  v.resize(n);
+}
+
+/// Resizes v to n keeping its contents: when it must grow, the new storage has n / 8 to
+/// spare (std::vector would double it).
+template <class T, class A>
+void resize_keeping(std::vector<T, A>& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
+
+}  // namespace isph
