@@ -27,6 +27,9 @@ CONFIGS = {
     "cg-jacobi": ["pressure.solver=cg"],
     # With a free surface the pressure matrix is symmetric positive definite: CG applies.
     "amg": ["pressure.solver=cg", "pressure.preconditioner=amg"],
+    # The same with a multigrid set-up at every step (the default keeps one for up to
+    # pressure.amg_setup_interval = 10 steps).
+    "amg-every": ["pressure.solver=cg", "pressure.preconditioner=amg", "pressure.amg_setup_interval=1"],
     "bicgstab-amg": ["pressure.preconditioner=amg"],
 }
 
@@ -105,21 +108,29 @@ def plot(args):
     import matplotlib.pyplot as plt
 
     rows = list(csv.DictReader(open(args.csv)))
-    labels = {"jacobi": "BiCGSTAB + Jacobi (the paper's)", "cg-jacobi": "CG + Jacobi", "amg": "CG + AMG (BoomerAMG)",
-              "bicgstab-amg": "BiCGSTAB + AMG"}
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    labels = {"jacobi": "BiCGSTAB + Jacobi (the paper's)", "cg-jacobi": "CG + Jacobi",
+              "amg": "CG + AMG (BoomerAMG, set-up kept up to 10 steps)",
+              "amg-every": "CG + AMG, a set-up every step", "bicgstab-amg": "BiCGSTAB + AMG"}
+    # One thread: the CPU time of the steps (fair on a shared machine); more: wall time.
+    threads = {int(r["threads"]) for r in rows}
+    one = threads == {1}
+    cost = "step_cpu_s" if one else "step_s"
+    cost_label = "CPU time per step [s], one thread" if one else \
+        f"wall time per step [s], {'/'.join(str(t) for t in sorted(threads))} threads"
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.5))
     for config in [c for c in CONFIGS if any(r["config"] == c for r in rows)]:
         rs = sorted((r for r in rows if r["config"] == config), key=lambda r: int(r["fluid"]))
         n = [int(r["fluid"]) for r in rs]
-        ax1.loglog(n, [float(r["step_cpu_s"]) for r in rs], "o-", label=labels[config])
+        ax1.loglog(n, [float(r[cost]) for r in rs], "o-", label=labels[config])
         ax2.semilogx(n, [float(r["mean_iterations"]) for r in rs], "o-", label=labels[config])
+        ax3.semilogx(n, [float(r["bytes_per_particle"]) for r in rs], "o-", label=labels[config])
     all_n = sorted({int(r["fluid"]) for r in rows})
     if all_n:
         ref = [r for r in rows if r["config"] == "amg" and int(r["fluid"]) == all_n[0]] or rows[:1]
-        t0 = float(ref[0]["step_cpu_s"])
+        t0 = float(ref[0][cost])
         ax1.loglog(all_n, [t0 * m / all_n[0] for m in all_n], "k:", label="proportional to N")
     ax1.set_xlabel("fluid particles N")
-    ax1.set_ylabel("CPU time per step [s], one thread")
+    ax1.set_ylabel(cost_label)
     ax1.set_title("dam-break-bench: cost per step")
     ax1.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=8)
@@ -128,6 +139,13 @@ def plot(args):
     ax2.set_title("iterations per step")
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(fontsize=8)
+    ax3.set_xlabel("fluid particles N")
+    ax3.set_ylabel("peak resident memory / all particles [bytes]")
+    ax3.set_title("memory per particle (the program included)")
+    ax3.axhline(1000.0, color="k", ls=":", lw=1, label="1 KB")
+    ax3.set_ylim(bottom=0)
+    ax3.grid(True, which="both", alpha=0.3)
+    ax3.legend(fontsize=8)
     fig.suptitle(args.title, fontsize=9)
     fig.tight_layout()
     fig.savefig(args.png, dpi=110)

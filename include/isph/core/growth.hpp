@@ -3,7 +3,7 @@
 // pressure matrix are resized every step to sizes that creep up by a few entries at a
 // time; std::vector then doubles its storage, so after the second step up to half of the
 // largest arrays of a run was never used (measured: the pair cache of 6.05M pairs at
-// 300k particles held storage for 12.1M). These helpers grow by one eighth instead.
+// 300k particles held storage for 12.1M). resize_discarding grows by one eighth instead.
 #include <cstddef>
 #include <vector>
 
@@ -18,14 +18,6 @@ void resize_discarding(std::vector<T, A>& v, std::size_t n) {
     std::vector<T, A>().swap(v);
     v.reserve(n + n / 8);
   }
-  v.resize(n);
-}
-
-/// Resizes v to n keeping its contents: when it must grow, the new storage has n / 8 to
-/// spare (std::vector would double it).
-template <class T, class A>
-void resize_keeping(std::vector<T, A>& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 8);
   v.resize(n);
 }
 

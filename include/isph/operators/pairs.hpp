@@ -6,6 +6,8 @@
 // Every operator of the step reads it instead of evaluating the kernel again; the
 // operators of operators.hpp that take a kernel and positions are the same formulas
 // evaluated directly (kept for probes and as the tests' reference).
+#include <omp.h>
+
 #include <cmath>
 #include <vector>
 
@@ -27,6 +29,8 @@ struct PairCache {
   std::vector<Real> f;  ///< r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2), Eq. 12 and 13
   Real w0 = 0.0;        ///< W(0), the particle's own term of Eq. 8
   Periodicity<D> periodic;
+  /// compute_pairs' per-thread scratch row, kept so that a time loop does not allocate.
+  std::vector<std::vector<Real>> rows;
 
   /// x_i - x_j (nearest image) at the cached positions.
   [[nodiscard]] Vec<D> r(std::size_t i, std::size_t j) const {
@@ -71,7 +75,10 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
   // the row; the density sum over the row, in list order.
 #pragma omp parallel
   {
-    std::vector<Real> row;
+#pragma omp single
+    if (out.rows.size() < static_cast<std::size_t>(omp_get_num_threads()))
+      out.rows.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<Real>& row = out.rows[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const Vec<D> xi = xp[i];
