@@ -286,12 +286,7 @@ long AmgSolver::setups() const { return state_->setups; }
 
 SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
                              const RowSpace* space) {
-  if (A.rows() == 0) return {0, 0.0, true};
-  if (x.size() != b.size()) x = Vector::Zero(b.size());
-  if (b.norm() == 0.0) {
-    x.setZero();
-    return {0, 0.0, true};
-  }
+  if (SolveResult r; settle_trivial(A, b, x, r)) return r;
   // A warm start that already meets the tolerance needs neither the setup nor a cycle.
   if (const Real r0 = relative_residual(A, b, x); r0 <= s.tolerance) return {0, r0, true};
 

@@ -49,14 +49,17 @@ Solver& Solver::operator=(const Solver& other) {
 Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 
+bool settle_trivial(const SparseMatrix& A, const Vector& b, Vector& x, SolveResult& result) {
+  if (x.size() != b.size()) x = Vector::Zero(b.size());
+  if (A.rows() != 0 && b.norm() != 0.0) return false;
+  x.setZero();
+  result = {0, 0.0, true};
+  return true;
+}
+
 SolveResult Solver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
                           const RowSpace* space) {
-  if (A.rows() == 0) return {0, 0.0, true};
-  if (x.size() != b.size()) x = Vector::Zero(b.size());
-  if (b.norm() == 0.0) {
-    x.setZero();
-    return {0, 0.0, true};
-  }
+  if (SolveResult r; settle_trivial(A, b, x, r)) return r;
   if (s.preconditioner == Preconditioner::amg) {
     if (!amg_) amg_ = std::make_unique<AmgSolver>();
     return amg_->solve(A, b, x, s, space);

@@ -94,6 +94,11 @@ class Solver {
   std::unique_ptr<AmgSolver> amg_;  ///< made on the first AMG solve
 };
 
+/// What every solver settles before it iterates: sizes x to b (zero if it had another
+/// size), and for a system without rows or with b = 0 sets x = 0 and `result` and returns
+/// true; otherwise returns false.
+bool settle_trivial(const SparseMatrix& A, const Vector& b, Vector& x, SolveResult& result);
+
 /// One solve with a fresh Solver (tests and one-off solves).
 SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
 
