@@ -310,6 +310,7 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
                      st.served < s.amg_setup_interval;
   SolveResult r;
   auto set_up = [&] {
+    st.kept = false;  // until the set-up has succeeded: a hypre error below leaves nothing to reuse
     st.amg.reset();
     check(HYPRE_BoomerAMGCreate(st.amg.out()), "BoomerAMGCreate");
     configure_amg(st.amg.get());

@@ -82,29 +82,34 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const Vec<D> xi = xp[i];
-      const auto b = off[i], end = off[i + 1];
-      if (row.size() < static_cast<std::size_t>(end - b)) row.resize(static_cast<std::size_t>(end - b));
-      Real* R2 = row.data() - b;  // indexed by pair
-      for (auto e = b; e < end; ++e) {
-        const Vec<D> rij = wrap ? periodic.nearest(xi - xp[idx[e]]) : Vec<D>(xi - xp[idx[e]]);
+      const auto b = off[i];
+      const auto len = off[i + 1] - b;
+      if (row.size() < static_cast<std::size_t>(len)) row.resize(static_cast<std::size_t>(len));
+      // This particle's stretch of the pair arrays, indexed from 0 like the row.
+      Real* R2 = row.data();
+      const std::int32_t* js = idx + b;
+      Real* gs = out_g + b;
+      Real* fs = out_f + b;
+      for (std::int64_t q = 0; q < len; ++q) {
+        const Vec<D> rij = wrap ? periodic.nearest(xi - xp[js[q]]) : Vec<D>(xi - xp[js[q]]);
         Real r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += rij[d] * rij[d];
-        R2[e] = r2;
+        R2[q] = r2;
       }
-      for (auto e = b; e < end; ++e) {
-        const Real r2 = R2[e];
+      for (std::int64_t q = 0; q < len; ++q) {
+        const Real r2 = R2[q];
         const Real r = std::sqrt(r2);
         const KernelValue kv = k.eval_branchless(r);
-        R2[e] = kv.w;  // r^2 is not needed again
+        R2[q] = kv.w;  // r^2 is not needed again
         // grad_i W = dW/dr r_ij / r (zero for coincident particles), r_ij . grad W = r dW/dr,
         // so f = r dW/dr / (r^2 + eta^2): both from the one division by r (r^2 + eta^2).
         const Real s = r2 + eta2;
         const Real inv = r > 0.0 ? 1.0 / (r * s) : 0.0;
-        out_g[e] = kv.dw * s * inv;
-        out_f[e] = kv.dw * r2 * inv;
+        gs[q] = kv.dw * s * inv;
+        fs[q] = kv.dw * r2 * inv;
       }
       Real sum = mp[i] * w0;
-      for (auto e = b; e < end; ++e) sum += mp[idx[e]] * R2[e];
+      for (std::int64_t q = 0; q < len; ++q) sum += mp[js[q]] * R2[q];
       rho_p[i] = sum;
     }
   }
