@@ -62,8 +62,8 @@ class BicgstabJacobi {
  public:
   /// Matrices with fewer rows are solved on one thread (the fork and the barriers of a
   /// parallel region cost more than they save there). The paper's case at dx = 1 mm has
-  /// about 1950 rows: on 2 threads its solve took 1.81-1.91 s over the 0.5 s bench with
-  /// this limit at 1024, 2.15-2.36 s at 2048, where it ran on one thread.
+  /// about 1950 rows: on 2 threads its solve took 1.85 s over the 0.5 s bench with this
+  /// limit at 1024 (1.81-1.91 s at 256), 2.09-2.36 s at 2048, where it ran on one thread.
   static constexpr Eigen::Index parallel_min_rows = 1024;
   SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
 
