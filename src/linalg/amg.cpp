@@ -72,7 +72,12 @@ class Matrix {
     const int* inner = A.innerIndexPtr();
     const Real* val = A.valuePtr();
     std::vector<HYPRE_Int> ncols(static_cast<std::size_t>(n), 1), offd(static_cast<std::size_t>(n), 0);
-    for (int r = 0; r < m; ++r) ncols[static_cast<std::size_t>(place(space, r))] = outer[r + 1] - outer[r];
+    std::vector<char> used(space != nullptr ? static_cast<std::size_t>(n) : 0, 0);  // rows of A in the space
+    for (int r = 0; r < m; ++r) {
+      const auto at = static_cast<std::size_t>(place(space, r));
+      ncols[at] = outer[r + 1] - outer[r];
+      if (space != nullptr) used[at] = 1;
+    }
     // One process holds every column: all entries are in the "diagonal block".
     check(HYPRE_IJMatrixSetDiagOffdSizes(m_, ncols.data(), offd.data()), "IJMatrixSetDiagOffdSizes");
     check(HYPRE_IJMatrixInitialize(m_), "IJMatrixInitialize");
@@ -91,8 +96,6 @@ class Matrix {
         for (HYPRE_Int k = 0; k < len; ++k) cols[static_cast<std::size_t>(k)] = place(space, inner[outer[r] + k]);
         check(HYPRE_IJMatrixSetValues(m_, 1, &len, &row, cols.data(), val + outer[r]), "IJMatrixSetValues");
       }
-      std::vector<char> used(static_cast<std::size_t>(n), 0);
-      for (int r = 0; r < m; ++r) used[static_cast<std::size_t>(place(space, r))] = 1;
       HYPRE_Int one = 1;
       for (HYPRE_BigInt i = 0; i < n; ++i)
         if (used[static_cast<std::size_t>(i)] == 0)
@@ -126,8 +129,7 @@ class ParVector {
     check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &v_), "IJVectorCreate");
     check(HYPRE_IJVectorSetObjectType(v_, HYPRE_PARCSR), "IJVectorSetObjectType");
     check(HYPRE_IJVectorInitialize(v_), "IJVectorInitialize");
-    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(v.size()));
-    for (int r = 0; r < static_cast<int>(v.size()); ++r) rows[static_cast<std::size_t>(r)] = Matrix::place(space, r);
+    const std::vector<HYPRE_BigInt> rows = indices(v.size());
     // A space's other entries: IJVectorInitialize leaves them zero.
     check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorSetValues");
     check(HYPRE_IJVectorAssemble(v_), "IJVectorAssemble");
@@ -195,10 +197,10 @@ class HypreSolver {
 // needs; Gaussian elimination on the coarsest level. hypre's plain (hybrid) Gauss-Seidel,
 // types 3 and 4, divides by the diagonal of the matrix it relaxes on; the l1 variants
 // (13 and 14) by norms stored at the set-up, the same on one process, but with a kept
-// hierarchy (AmgSolver) those belong to the old matrix: a row that became decoupled
-// (diagonal 1) was relaxed with its old, 1e-4 times smaller, norm, the cycle was no
-// longer positive definite, and CG stopped after 1-6 iterations with residuals of
-// 0.005-0.5 (the coarse dam break, 13 of 60 steps).
+// hierarchy (AmgSolver) those belong to the old matrix, and where a row's diagonal has
+// changed since (an isolated row has diagonal 1, about 1e4 times the others) the sweep
+// need not converge nor the cycle stay positive definite: with them CG stopped after 1-6
+// iterations with residuals of 0.005-0.5 in 13 of 60 steps of the coarse dam break.
 void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "BoomerAMGSetPrintLevel");
   check(HYPRE_BoomerAMGSetMaxIter(amg, 1), "BoomerAMGSetMaxIter");

@@ -516,11 +516,12 @@ void Simulation<D>::solve_pressure(Real dt) {
     // Unknowns numbered cell by cell (the neighbour search's order), not by particle
     // index: a row's neighbours are visited cell by cell, so the solver reads its
     // vectors almost in order.
-    for (const auto i : cells_.order()) unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
-    if (keep_amg()) {
-      row_place_.resize(static_cast<std::size_t>(rows));
-      for (std::size_t i = 0; i < n; ++i)
-        if (is_unknown_[i]) row_place_[static_cast<std::size_t>(unknown_of_[i])] = static_cast<int>(i);
+    // With a kept AMG hierarchy, row_place_ records the particle of each unknown.
+    row_place_.clear();
+    const bool place_rows = keep_amg();
+    for (const auto i : cells_.order()) {
+      unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+      if (place_rows && is_unknown_[i]) row_place_.push_back(static_cast<int>(i));
     }
     // The column each particle's pressure enters: its own unknown, or for a dummy its
     // wall particle's (-1: Dirichlet p = 0 on the free surface, or no equation).
