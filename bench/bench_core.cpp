@@ -92,7 +92,7 @@ void PairKernels(benchmark::State& state) {
   isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.scene.particles.m, s.pc, rho);
   for (auto _ : state) {
     isph::compute_pairs<2>(s.k, s.scene.particles.x, s.nl, isph::Periodicity<2>{}, s.scene.particles.m, s.pc, rho);
-    benchmark::DoNotOptimize(s.pc.g.data());
+    benchmark::DoNotOptimize(s.pc.f.data());
     benchmark::DoNotOptimize(rho.data());
   }
   state.SetItemsProcessed(state.iterations() * s.particles());

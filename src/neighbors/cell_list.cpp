@@ -145,53 +145,81 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       subset_start_[c + 1] = static_cast<std::int64_t>(subset_sorted_.size());
     }
   }
-  // One pass: each thread takes a contiguous block of particles (static schedule, in
-  // thread order) and appends their neighbours to its own buffer; the buffers are then
-  // concatenated in thread order. Every particle's list, and the whole CSR, is the same
-  // for any number of threads.
-#pragma omp parallel
-  {
-#pragma omp single
-    buffers_.resize(static_cast<std::size_t>(omp_get_num_threads()));
-    auto& buf = buffers_[static_cast<std::size_t>(omp_get_thread_num())];
-    buf.clear();
-    // Room for this thread's share of the last list and 1/8 more, so that the appends
-    // below rarely grow the buffer (growing, a vector doubles its storage).
-    buf.reserve(out.indices.size() / buffers_.size() + out.indices.size() / (8 * buffers_.size()));
-#pragma omp for schedule(static)
+  // The candidates of particle i: the binning's ranges of its stencil, all particles for
+  // a particle of the subset, else the subset's binning (the same candidates, in the same
+  // order, as filtering the whole stencil).
+  auto scan = [&](std::int64_t i, auto&& on_range) {
+    const bool all = full == nullptr || (*full)[i];
+    const auto& start = all ? cell_start_ : subset_start_;
+    const std::int32_t* sorted = all ? sorted_.data() : subset_sorted_.data();
+    const Vec<D>* xs = all ? sorted_x_.data() : subset_x_.data();
+    for_each_range(x[i], start, [&](std::int64_t b, std::int64_t e) { on_range(sorted, xs, b, e); });
+  };
+  // Two passes, so that the list is written once, in place: the first counts each
+  // particle's neighbours (a branch-free sum over positions read in sequence), the second
+  // writes them at the offsets the counts give. A single pass into per-thread buffers
+  // would need a second copy of the whole list (a third of the search's memory at 300k
+  // particles). Every particle's list, and the whole CSR, is the same for any number of
+  // threads. The nearest-image test is chosen once, outside the loops.
+  auto passes = [&]<bool Wrap>() {
+    const Periodicity<D> per = periodic_;
+    // Component by component, not through Eigen's packet operations, which the compiler
+    // cannot vectorise across candidates.
+    auto hit = [r2, per](const Vec<D>& xi, const Vec<D>& xj) {
+      Real q = 0.0;
+      for (int k = 0; k < D; ++k) {
+        Real d = xi[k] - xj[k];
+        if constexpr (Wrap)
+          if (per.axis[k]) d -= per.length(k) * std::round(d / per.length(k));
+        q += d * d;
+      }
+      return q < r2;
+    };
+#pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
-      const auto before = buf.size();
-      const Vec<D>& xi = x[i];
-      // A particle outside the subset scans the subset's binning: the same candidates,
-      // in the same order, as filtering the whole stencil.
-      const bool all = full == nullptr || (*full)[i];
-      const auto& start = all ? cell_start_ : subset_start_;
-      const std::int32_t* sorted = all ? sorted_.data() : subset_sorted_.data();
-      const Vec<D>* xs = all ? sorted_x_.data() : subset_x_.data();
-      // Every candidate is written and the end advanced only for a neighbour: no branch
-      // on the distance test, which fails for about half the candidates.
-      for_each_range(xi, start, [&](std::int64_t b, std::int64_t e) {
-        std::size_t w = buf.size();
-        buf.resize(w + static_cast<std::size_t>(e - b));
-        std::int32_t* out_j = buf.data();
-        for (std::int64_t s = b; s < e; ++s) {
-          const std::int32_t j = sorted[s];
-          const Vec<D> d = wrap ? periodic_.nearest(xi - xs[s]) : Vec<D>(xi - xs[s]);
-          out_j[w] = j;
-          w += static_cast<std::size_t>((d.squaredNorm() < r2) & (j != i));
-        }
-        buf.resize(w);
+      const Vec<D> xi = x[i];
+      const auto self = static_cast<std::int32_t>(i);
+      std::int64_t count = 0;
+      scan(i, [&](const std::int32_t* sorted, const Vec<D>* xs, std::int64_t b, std::int64_t e) {
+        std::int64_t c = 0;
+        for (std::int64_t s = b; s < e; ++s) c += static_cast<std::int64_t>(hit(xi, xs[s]) & (sorted[s] != self));
+        count += c;
       });
-      out.offsets[i + 1] = static_cast<std::int64_t>(buf.size() - before);
+      out.offsets[i + 1] = count;
     }
-  }
-  for (std::int64_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
-  resize_discarding(out.indices, static_cast<std::size_t>(out.offsets[n]));
-  std::size_t w = 0;
-  for (const auto& buf : buffers_) {
-    std::copy(buf.begin(), buf.end(), out.indices.begin() + static_cast<std::ptrdiff_t>(w));
-    w += buf.size();
-  }
+    for (std::int64_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+    resize_discarding(out.indices, static_cast<std::size_t>(out.offsets[n]));
+#pragma omp parallel
+    {
+#pragma omp single
+      if (rows_.size() < static_cast<std::size_t>(omp_get_num_threads()))
+        rows_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+      auto& row = rows_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i) {
+        const Vec<D> xi = x[i];
+        const auto self = static_cast<std::int32_t>(i);
+        // Every candidate is written to the scratch row and the end advanced only for a
+        // neighbour: no branch on the distance test, which fails for about half the
+        // candidates. The row, not the list, takes the writes past the last neighbour.
+        std::size_t w = 0;
+        scan(i, [&](const std::int32_t* sorted, const Vec<D>* xs, std::int64_t b, std::int64_t e) {
+          if (row.size() < w + static_cast<std::size_t>(e - b)) row.resize(w + static_cast<std::size_t>(e - b));
+          std::int32_t* out_j = row.data();
+          for (std::int64_t s = b; s < e; ++s) {
+            const std::int32_t j = sorted[s];
+            out_j[w] = j;
+            w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
+          }
+        });
+        std::copy_n(row.data(), w, out.indices.data() + out.offsets[i]);
+      }
+    }
+  };
+  if (wrap)
+    passes.template operator()<true>();
+  else
+    passes.template operator()<false>();
 }
 
 template <int D>

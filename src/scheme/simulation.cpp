@@ -938,7 +938,7 @@ template <int D>
 typename Simulation<D>::Load Simulation<D>::load_on_body(int body, const Vec<D>& centre) const {
   Load load;
   const std::size_t n = p_.size();
-  if (nl_.particles() != n || pc_.g.size() != nl_.pairs()) return load;  // no step taken yet
+  if (nl_.particles() != n || pc_.f.size() != nl_.pairs()) return load;  // no step taken yet
   load_f_.resize(n);
   load_tq_.resize(n);
   load_tqv_.resize(n);

@@ -73,7 +73,8 @@ class CellList {
   std::vector<std::int32_t> sorted_;      ///< particle indices sorted by cell (stable)
   std::vector<Vec<D>> sorted_x_;          ///< their positions, in the same order (read in sequence)
   std::vector<std::int64_t> particle_cell_;
-  mutable std::vector<std::vector<std::int32_t>> buffers_;  ///< per-thread scratch of neighbors()
+  /// Per-thread scratch of neighbors(): one particle's candidates (a few hundred entries).
+  mutable std::vector<std::vector<std::int32_t>> rows_;
   // The binning of the `full` subset alone (same cells, same order): a particle outside
   // the subset scans only these, not the whole stencil (scratch of neighbors()).
   mutable std::vector<std::int64_t> subset_start_;

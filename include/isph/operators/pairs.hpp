@@ -1,8 +1,9 @@
 #pragma once
-// The kernel of every neighbour pair of a step, computed once: the factor of its gradient
-// and the factor of Eq. 12 and 13, 16 bytes a pair; the separations (nearest image along
-// periodic axes) are recomputed from the positions the cache keeps, and W itself, which
-// only the summation density (Eq. 8) needs, goes into that sum in the same pass.
+// The kernel of every neighbour pair of a step, computed once: the factor of Eq. 12 and
+// 13, 8 bytes a pair. The separations (nearest image along periodic axes) are recomputed
+// from the positions the cache keeps, the kernel gradient from the factor and the
+// separation, and W itself, which only the summation density (Eq. 8) needs, goes into
+// that sum in the same pass.
 // Every operator of the step reads it instead of evaluating the kernel again; the
 // operators of operators.hpp that take a kernel and positions are the same formulas
 // evaluated directly (kept for probes and as the tests' reference).
@@ -25,9 +26,9 @@ struct PairCache {
   /// query after the particles have moved (Simulation::load_on_body) still sees the
   /// step's geometry. 16 bytes a particle instead of 16 a pair.
   std::vector<Vec<D>> x;
-  std::vector<Real> g;  ///< (dW/dr) / |r_ij|, zero for coincident particles: grad_i W_ij = g r_ij
-  std::vector<Real> f;  ///< r_ij . grad_i W_ij / (|r_ij|^2 + 0.01 h^2), Eq. 12 and 13
+  std::vector<Real> f;  ///< r_ij . grad_i W_ij / (|r_ij|^2 + eta^2), Eq. 12 and 13
   Real w0 = 0.0;        ///< W(0), the particle's own term of Eq. 8
+  Real eta2 = 0.0;      ///< eta^2 = 0.01 h^2 of Eq. 12 and 13
   Periodicity<D> periodic;
   /// compute_pairs' per-thread scratch row, kept so that a time loop does not allocate.
   std::vector<std::vector<Real>> rows;
@@ -36,8 +37,14 @@ struct PairCache {
   [[nodiscard]] Vec<D> r(std::size_t i, std::size_t j) const {
     return periodic.any() ? periodic.nearest(x[i] - x[j]) : Vec<D>(x[i] - x[j]);
   }
-  /// grad_i W_ij of pair k, whose separation is rij = r(i, j).
-  [[nodiscard]] Vec<D> grad(std::size_t k, const Vec<D>& rij) const { return g[k] * rij; }
+  /// grad_i W_ij of pair k, whose separation is rij = r(i, j): (dW/dr) r_ij / r, and
+  /// f = r dW/dr / (r^2 + eta^2), so grad_i W_ij = f (r^2 + eta^2) / r^2 r_ij (zero for
+  /// coincident particles). Recomputing the factor costs a division where a gradient is
+  /// used; keeping it would cost 8 bytes a pair, a quarter of a step's memory.
+  [[nodiscard]] Vec<D> grad(std::size_t k, const Vec<D>& rij) const {
+    const Real r2 = rij.squaredNorm();
+    return r2 > 0.0 ? Vec<D>((f[k] * (r2 + eta2) / r2) * rij) : Vec<D>(Vec<D>::Zero());
+  }
 };
 
 /// Fills the cache for the pairs of `nl`, in its order (parallel, thread-count
@@ -51,10 +58,10 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
   out.x = x;
   out.periodic = periodic;
   rho.resize(x.size());
-  resize_discarding(out.g, np);
   resize_discarding(out.f, np);
   out.w0 = kernel.W(0.0);
   const Real eta2 = 0.01 * kernel.h * kernel.h;
+  out.eta2 = eta2;
   const auto n = static_cast<std::int64_t>(nl.particles());
   const bool wrap = periodic.any();
   // Local copies of the kernel and raw pointers: the stores into the cache are doubles,
@@ -67,7 +74,6 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
   const Real* mp = m.data();
   Real* rho_p = rho.data();
   const Real w0 = out.w0;
-  Real* out_g = out.g.data();
   Real* out_f = out.f.data();
   // Three passes per particle: the squared separations (a gather through the neighbour
   // indices) into a scratch row; the kernel of each, a loop without branches or
@@ -88,7 +94,6 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
       // This particle's stretch of the pair arrays, indexed from 0 like the row.
       Real* R2 = row.data();
       const std::int32_t* js = idx + b;
-      Real* gs = out_g + b;
       Real* fs = out_f + b;
       for (std::int64_t q = 0; q < len; ++q) {
         const Vec<D> rij = wrap ? periodic.nearest(xi - xp[js[q]]) : Vec<D>(xi - xp[js[q]]);
@@ -101,11 +106,9 @@ void compute_pairs(const K& kernel, const std::vector<Vec<D>>& x, const Neighbor
         const Real r = std::sqrt(r2);
         const KernelValue kv = k.eval_branchless(r);
         R2[q] = kv.w;  // r^2 is not needed again
-        // grad_i W = dW/dr r_ij / r (zero for coincident particles), r_ij . grad W = r dW/dr,
-        // so f = r dW/dr / (r^2 + eta^2): both from the one division by r (r^2 + eta^2).
-        const Real s = r2 + eta2;
-        const Real inv = r > 0.0 ? 1.0 / (r * s) : 0.0;
-        gs[q] = kv.dw * s * inv;
+        // r_ij . grad_i W = r dW/dr, so f = r dW/dr / (r^2 + eta^2) (zero for coincident
+        // particles, whose gradient is zero).
+        const Real inv = r > 0.0 ? 1.0 / (r * (r2 + eta2)) : 0.0;
         fs[q] = kv.dw * r2 * inv;
       }
       Real sum = mp[i] * w0;
