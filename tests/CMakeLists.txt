@@ -10,6 +10,12 @@ target_compile_definitions(isph_unit_tests PRIVATE
   ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The time loop allocates nothing once settled: its own executable, because it replaces the
+# global operator new to count allocations.
+add_executable(isph_allocation_tests allocation/test_time_loop_allocation.cpp)
+target_link_libraries(isph_allocation_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+gtest_discover_tests(isph_allocation_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # Case tests: short runs of whole cases against exact or published answers.
 file(GLOB ISPH_CASE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 if(ISPH_CASE_TESTS)

@@ -4,6 +4,7 @@
 #include <HYPRE_parcsr_ls.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
@@ -57,13 +58,23 @@ void check(HYPRE_Int code, const char* what) {
   throw Error(std::string("algebraic multigrid: hypre failed in ") + what + ": " + text);
 }
 
+/// The project's side of the hand-over to hypre, kept from one solve to the next so that
+/// a time loop does not allocate (hypre's own objects are made anew by each solve).
+struct Scratch {
+  std::vector<HYPRE_Int> ncols, offd;
+  std::vector<char> used;            ///< rows of A in the space
+  std::vector<HYPRE_BigInt> cols;    ///< one row's columns, renumbered into the space
+  std::vector<HYPRE_BigInt> rows;    ///< the system's rows in hypre's numbering
+  std::vector<Real> start;           ///< the start of a solve that may be repeated
+};
+
 // Owners of the hypre objects, so that an exception between creation and the end of the
 // solve frees them.
 class Matrix {
  public:
   /// A itself, or with a space: A's rows at their places in a matrix of the space's size,
   /// whose other rows are `fill` on the diagonal and nothing else.
-  Matrix(const SparseMatrix& A, const RowSpace* space, Real fill) {
+  Matrix(const SparseMatrix& A, const RowSpace* space, Real fill, Scratch& scratch) {
     const int m = static_cast<int>(A.rows());
     const int n = space != nullptr ? space->size : m;
     check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &m_), "IJMatrixCreate");
@@ -71,8 +82,12 @@ class Matrix {
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
     const Real* val = A.valuePtr();
-    std::vector<HYPRE_Int> ncols(static_cast<std::size_t>(n), 1), offd(static_cast<std::size_t>(n), 0);
-    std::vector<char> used(space != nullptr ? static_cast<std::size_t>(n) : 0, 0);  // rows of A in the space
+    auto& ncols = scratch.ncols;
+    auto& offd = scratch.offd;
+    auto& used = scratch.used;
+    ncols.assign(static_cast<std::size_t>(n), 1);
+    offd.assign(static_cast<std::size_t>(n), 0);
+    used.assign(space != nullptr ? static_cast<std::size_t>(n) : 0, 0);
     for (int r = 0; r < m; ++r) {
       const auto at = static_cast<std::size_t>(place(space, r));
       ncols[at] = outer[r + 1] - outer[r];
@@ -82,13 +97,14 @@ class Matrix {
     check(HYPRE_IJMatrixSetDiagOffdSizes(m_, ncols.data(), offd.data()), "IJMatrixSetDiagOffdSizes");
     check(HYPRE_IJMatrixInitialize(m_), "IJMatrixInitialize");
     if (space == nullptr) {
-      std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(n));
+      auto& rows = scratch.cols;
+      rows.resize(static_cast<std::size_t>(n));
       std::iota(rows.begin(), rows.end(), 0);
       check(HYPRE_IJMatrixSetValues(m_, n, ncols.data(), rows.data(), inner, val), "IJMatrixSetValues");
     } else {
       // Row by row, with the columns renumbered into the space, through a buffer of one
       // row: no second copy of the matrix.
-      std::vector<HYPRE_BigInt> cols;
+      auto& cols = scratch.cols;
       for (int r = 0; r < m; ++r) {
         HYPRE_Int len = outer[r + 1] - outer[r];
         const HYPRE_BigInt row = place(space, r);
@@ -120,18 +136,23 @@ class Matrix {
   HYPRE_ParCSRMatrix par_ = nullptr;
 };
 
+/// The places of the system's m rows in hypre's numbering (r itself without a space).
+void place_rows(const RowSpace* space, Eigen::Index m, std::vector<HYPRE_BigInt>& rows) {
+  rows.resize(static_cast<std::size_t>(m));
+  for (int r = 0; r < static_cast<int>(m); ++r) rows[static_cast<std::size_t>(r)] = Matrix::place(space, r);
+}
+
 /// A vector of the system, in hypre's numbering: v itself, or placed in the space (zero
-/// elsewhere).
+/// elsewhere); `rows` are the places of v's entries (place_rows).
 class ParVector {
  public:
-  ParVector(const Vector& v, const RowSpace* space) : space_(space) {
+  ParVector(const Vector& v, const RowSpace* space, const std::vector<HYPRE_BigInt>& rows) : rows_(rows) {
     const int n = space != nullptr ? space->size : static_cast<int>(v.size());
     check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &v_), "IJVectorCreate");
     check(HYPRE_IJVectorSetObjectType(v_, HYPRE_PARCSR), "IJVectorSetObjectType");
     check(HYPRE_IJVectorInitialize(v_), "IJVectorInitialize");
-    const std::vector<HYPRE_BigInt> rows = indices(v.size());
     // A space's other entries: IJVectorInitialize leaves them zero.
-    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorSetValues");
+    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows_.data(), v.data()), "IJVectorSetValues");
     check(HYPRE_IJVectorAssemble(v_), "IJVectorAssemble");
     void* obj = nullptr;
     check(HYPRE_IJVectorGetObject(v_, &obj), "IJVectorGetObject");
@@ -144,21 +165,14 @@ class ParVector {
   /// Sets the system's entries (the space's other entries to zero).
   void assign(const Vector& v) {
     check(HYPRE_ParVectorSetConstantValues(par_, 0.0), "ParVectorSetConstantValues");
-    std::vector<HYPRE_BigInt> rows = indices(v.size());
-    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorSetValues");
+    check(HYPRE_IJVectorSetValues(v_, static_cast<int>(v.size()), rows_.data(), v.data()), "IJVectorSetValues");
   }
   void copy_to(Vector& v) const {
-    std::vector<HYPRE_BigInt> rows = indices(v.size());
-    check(HYPRE_IJVectorGetValues(v_, static_cast<int>(v.size()), rows.data(), v.data()), "IJVectorGetValues");
+    check(HYPRE_IJVectorGetValues(v_, static_cast<int>(v.size()), rows_.data(), v.data()), "IJVectorGetValues");
   }
 
  private:
-  [[nodiscard]] std::vector<HYPRE_BigInt> indices(Eigen::Index m) const {
-    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(m));
-    for (int r = 0; r < static_cast<int>(m); ++r) rows[static_cast<std::size_t>(r)] = Matrix::place(space_, r);
-    return rows;
-  }
-  const RowSpace* space_;
+  const std::vector<HYPRE_BigInt>& rows_;
   HYPRE_IJVector v_ = nullptr;
   HYPRE_ParVector par_ = nullptr;
 };
@@ -217,8 +231,16 @@ void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "BoomerAMGSetNumSweeps");
 }
 
+// |b - A x| / |b|, row by row: no temporary vector.
 Real relative_residual(const SparseMatrix& A, const Vector& b, const Vector& x) {
-  return (b - A * x).norm() / b.norm();
+  Real sum = 0.0;
+  for (Eigen::Index r = 0; r < A.outerSize(); ++r) {
+    Real ax = 0.0;
+    for (SparseMatrix::InnerIterator it(A, r); it; ++it) ax += it.value() * x[it.col()];
+    const Real d = b[r] - ax;
+    sum += d * d;
+  }
+  return std::sqrt(sum) / b.norm();
 }
 
 // The preconditioner's set-up for the Krylov solvers when the hierarchy is set up (or
@@ -280,6 +302,7 @@ struct AmgSolver::State {
   int fresh_iterations = 0;  ///< iterations of the solve right after its set-up
   bool stale = false;        ///< set up anew at the next solve
   long setups = 0;
+  Scratch scratch;
 };
 
 AmgSolver::AmgSolver() : state_(std::make_unique<State>()) {}
@@ -303,11 +326,12 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
   // Without a space (or with a set-up for every solve) the system is solved as it is.
   const bool keep = space != nullptr && s.amg_setup_interval > 1;
   const RowSpace* sp = keep ? space : nullptr;
-  const Matrix hA(*M, sp, keep ? mean_diagonal(*M) : 1.0);
-  const ParVector hb(b, sp);
-  ParVector hx(x, sp);
-
   State& st = *state_;
+  const Matrix hA(*M, sp, keep ? mean_diagonal(*M) : 1.0, st.scratch);
+  place_rows(sp, b.size(), st.scratch.rows);
+  const ParVector hb(b, sp, st.scratch.rows);
+  ParVector hx(x, sp, st.scratch.rows);
+
   const bool reuse = keep && st.kept && !st.stale && st.size == space->size && st.numbering == space->numbering &&
                      st.served < s.amg_setup_interval;
   SolveResult r;
@@ -332,9 +356,9 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
     // for the round-off between it and the solver's recurrence.
     r.converged = x.allFinite() && r.residual <= 1.5 * s.tolerance;
   };
-  Vector start;
+  auto& start = st.scratch.start;
   if (reuse) {
-    start = x;  // for a repeat with a set-up of its own
+    start.assign(x.data(), x.data() + x.size());  // for a repeat with a set-up of its own
   } else {
     set_up();
   }
@@ -343,7 +367,7 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
   judge();
   if (reuse && !r.converged) {
     // The kept hierarchy did not carry this system: a set-up of its own, from the same start.
-    x = start;
+    std::copy(start.begin(), start.end(), x.data());
     hx.assign(x);
     set_up();
     last = krylov(st.amg.get(), hA, hb, hx, s);

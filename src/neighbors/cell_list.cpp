@@ -72,7 +72,8 @@ void CellList<D>::build(const std::vector<Vec<D>>& x, Real radius, const Periodi
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(total); ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
-  std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  auto& fill = fill_;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sorted_[fill[particle_cell_[i]]++] = static_cast<std::int32_t>(i);
   sorted_x_.resize(n);
 #pragma omp parallel for schedule(static)

@@ -190,13 +190,29 @@ void Simulation<D>::move_boundaries(Real t) {
 
 namespace {
 
-/// a[k] = a_old[order[k]].
+/// a[k] = a_old[order[k]], in place: each cycle of the permutation is followed once, so
+/// that no second array is needed. `done` is scratch of one byte a particle.
 template <class T>
-void gather(std::vector<T>& a, const std::vector<std::int32_t>& order) {
-  if (a.size() != order.size()) return;  // scratch not sized yet: nothing to carry
-  std::vector<T> b(a.size());
-  for (std::size_t k = 0; k < order.size(); ++k) b[k] = a[static_cast<std::size_t>(order[k])];
-  a.swap(b);
+void gather(std::vector<T>& a, const std::vector<std::int32_t>& order, std::vector<std::uint8_t>& done) {
+  const std::size_t n = order.size();
+  if (a.size() != n) return;  // scratch not sized yet: nothing to carry
+  done.assign(n, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (done[s]) continue;
+    // The cycle s <- order[s] <- order[order[s]] ... back to s.
+    T first = a[s];
+    std::size_t k = s;
+    for (;;) {
+      done[k] = 1;
+      const auto j = static_cast<std::size_t>(order[k]);
+      if (j == s) {
+        a[k] = first;
+        break;
+      }
+      a[k] = a[j];
+      k = j;
+    }
+  }
 }
 
 }  // namespace
@@ -205,39 +221,42 @@ template <int D>
 void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
   const std::size_t n = p_.size();
   // new_of[old] = new: every stored particle index is mapped through it.
-  std::vector<std::int32_t> new_of(n);
+  // Scratch kept from one renumbering to the next: the time loop does not allocate.
+  auto& new_of = new_of_;
+  auto& done = permute_done_;
+  new_of.resize(n);
   for (std::size_t k = 0; k < n; ++k) new_of[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
   auto remap = [&](std::int32_t& j) {
     if (j >= 0) j = new_of[static_cast<std::size_t>(j)];
   };
   // The particle set, field by field (particles.hpp).
-  gather(p_.x, order);
-  gather(p_.v, order);
-  gather(p_.x0, order);
-  gather(p_.m, order);
-  gather(p_.rho, order);
-  gather(p_.p, order);
-  gather(p_.kind, order);
-  gather(p_.body, order);
-  gather(p_.mirror, order);
+  gather(p_.x, order, done);
+  gather(p_.v, order, done);
+  gather(p_.x0, order, done);
+  gather(p_.m, order, done);
+  gather(p_.rho, order, done);
+  gather(p_.p, order, done);
+  gather(p_.kind, order, done);
+  gather(p_.body, order, done);
+  gather(p_.mirror, order, done);
   for (auto& j : p_.mirror) remap(j);
-  gather(p_.free_surface, order);
-  gather(p_.id, order);
-  gather(p_.n0, order);
-  gather(p_.n, order);
+  gather(p_.free_surface, order, done);
+  gather(p_.id, order, done);
+  gather(p_.n0, order, done);
+  gather(p_.n, order, done);
   // The scheme's per-particle arrays. Most are refilled every step before they are read;
   // they are permuted all the same, so that no array is ever out of step with p_.
-  gather(is_fluid_, order);
-  gather(v_old_, order);
-  gather(v_star_, order);
-  gather(acc_, order);
-  gather(rho_op_, order);
-  gather(div_, order);
-  gather(is_unknown_, order);
-  gather(want_div_, order);
-  gather(unknown_of_, order);
-  gather(column_, order);
-  gather(near_wall_, order);
+  gather(is_fluid_, order, done);
+  gather(v_old_, order, done);
+  gather(v_star_, order, done);
+  gather(acc_, order, done);
+  gather(rho_op_, order, done);
+  gather(div_, order, done);
+  gather(is_unknown_, order, done);
+  gather(want_div_, order, done);
+  gather(unknown_of_, order, done);
+  gather(column_, order, done);
+  gather(near_wall_, order, done);
   ++numbering_;  // a kept AMG hierarchy belongs to the old numbering
   // The Verlet list holds old indices: the next search starts it afresh.
   verlet_.offsets.clear();
@@ -246,8 +265,10 @@ void Simulation<D>::permute(const std::vector<std::int32_t>& order) {
   // Pressure groups (CSR by particle): each wall particle keeps its dummies in the same
   // sequence, so the sums over a group are taken in the same order as before.
   {
-    std::vector<std::int64_t> offsets(n + 1, 0);
-    std::vector<std::int32_t> members(group_members_.size());
+    auto& offsets = group_offsets_spare_;
+    auto& members = group_members_spare_;
+    offsets.assign(n + 1, 0);
+    members.resize(group_members_.size());
     for (std::size_t k = 0; k < n; ++k) {
       const auto old = static_cast<std::size_t>(order[k]);
       auto w = offsets[k];

@@ -73,6 +73,7 @@ class CellList {
   std::vector<std::int32_t> sorted_;      ///< particle indices sorted by cell (stable)
   std::vector<Vec<D>> sorted_x_;          ///< their positions, in the same order (read in sequence)
   std::vector<std::int64_t> particle_cell_;
+  std::vector<std::int64_t> fill_;  ///< scratch of build(): the next free slot of each cell
   /// Per-thread scratch of neighbors(): one particle's candidates (a few hundred entries).
   mutable std::vector<std::vector<std::int32_t>> rows_;
   // The binning of the `full` subset alone (same cells, same order): a particle outside

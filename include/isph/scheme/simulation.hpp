@@ -192,6 +192,12 @@ class Simulation {
   /// Renumbers the particles: new index k is old index order[k] (a permutation).
   void permute(const std::vector<std::int32_t>& order);
   std::vector<std::int32_t> order_;  ///< scratch of reorder_particles()
+  // Scratch of permute(): old index -> new, the cycles already moved, the pressure groups'
+  // next CSR (swapped with the present one).
+  std::vector<std::int32_t> new_of_;
+  std::vector<std::uint8_t> permute_done_;
+  std::vector<std::int64_t> group_offsets_spare_;
+  std::vector<std::int32_t> group_members_spare_;
 
   Particles<D> p_;
   std::vector<Body> bodies_;
