@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <string>
+#include <vector>
 #include <omp.h>
 
 #include "isph/case/case.hpp"
@@ -82,27 +84,57 @@ TEST_P(FullTurn, CoarseStaysInTheTankAndKeepsItsVolume) {
 
 INSTANTIATE_TEST_SUITE_P(Frames, FullTurn, ::testing::Values("inertial", "rotating"));
 
-// The same case on 1 and on 2 threads gives the same particles, bit for bit: every
-// sum runs over a particle's own neighbours in a fixed order, with no atomics.
-TEST(Determinism, SameResultOnOneAndTwoThreads) {
-  const auto params = load_case("revolving-tank", {"discretisation.spacing=0.0025"});
-  const auto setup = build_case(params);
+// The same case on 1, 2 and 3 threads gives the same particles, bit for bit: every sum
+// runs over a particle's own neighbours in a fixed order, with no atomics. The paper's case
+// (a Verlet list) and the dam break (a fresh search every step, renumbered every 20 steps,
+// and CG with multigrid, whose hypre runs on one thread either way).
+struct DeterminismCase {
+  const char* name;
+  std::vector<std::string> overrides;
+  int steps;
+};
+
+class Determinism : public ::testing::TestWithParam<DeterminismCase> {};
+
+TEST_P(Determinism, SameResultOnOneTwoAndThreeThreads) {
+  const auto& param = GetParam();
+  const auto params = load_case(param.name, param.overrides);
+  auto setup = build_case(params);
+  if (std::string(param.name) == "dam-break-bench") setup.scheme.reorder_interval = 20;
   auto final_state = [&](int threads) {
     omp_set_num_threads(threads);
     Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
-    for (int k = 0; k < 200; ++k) sim.advance(sim.stable_time_step());
+    for (int k = 0; k < param.steps; ++k) sim.advance(sim.stable_time_step());
     return sim.particles();
   };
   const int before = omp_get_max_threads();
   const auto one = final_state(1);
   const auto two = final_state(2);
+  const auto three = final_state(3);
   omp_set_num_threads(before);
-  ASSERT_EQ(one.size(), two.size());
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < one.size(); ++i)
-    differ += !(one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.p[i] == two.p[i]);
-  EXPECT_EQ(differ, 0u) << "particles whose state differs between 1 and 2 threads";
+  for (const auto* other : {&two, &three}) {
+    ASSERT_EQ(one.size(), other->size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < one.size(); ++i)
+      differ += !(one.id[i] == other->id[i] && one.x[i] == other->x[i] && one.v[i] == other->v[i] &&
+                  one.p[i] == other->p[i]);
+    EXPECT_EQ(differ, 0u) << "particles whose state differs from the one-thread run ("
+                          << (other == &two ? 2 : 3) << " threads)";
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, Determinism,
+    ::testing::Values(DeterminismCase{"revolving-tank", {"discretisation.spacing=0.0025"}, 200},
+                      DeterminismCase{"dam-break-bench", {"discretisation.spacing=0.04"}, 60},
+                      DeterminismCase{"dam-break-bench",
+                                      {"discretisation.spacing=0.04", "pressure.solver=cg",
+                                       "pressure.preconditioner=amg"},
+                                      60}),
+    [](const ::testing::TestParamInfo<DeterminismCase>& p) {
+      return std::string(p.param.name == std::string("revolving-tank") ? "paper_case" : "dam_break") +
+             (p.param.overrides.size() > 1 ? "_amg" : "");
+    });
 
 namespace {
 
