@@ -108,8 +108,14 @@ long allocations_of_steps(isph::Simulation<2>& sim, int steps) {
   return allocations.load();
 }
 
-isph::CaseSetup coarse(const std::string& name, std::vector<std::string> overrides) {
-  return isph::build_case(isph::load_case(name, overrides));
+/// Allocations of 20 steps (allocations_of_steps) of a built-in case at a coarse spacing,
+/// renumbered every 5 steps so that the window holds four renumberings, after 30 steps.
+long allocations_of_case(const std::string& name, const std::vector<std::string>& overrides) {
+  auto c = isph::build_case(isph::load_case(name, overrides));
+  c.scheme.reorder_interval = 5;
+  isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
+  for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
+  return allocations_of_steps(sim, 20);
 }
 
 }  // namespace
@@ -124,41 +130,26 @@ TEST(TimeLoopAllocation, TheCounterSeesAnAllocation) {
   EXPECT_EQ(grown.size(), 1000u);
 }
 
-// The dam break (a fresh neighbour search every step), renumbered every 5 steps so that the
-// counted window holds four renumberings: no allocation in 20 steps after 30.
+// The dam break: a fresh neighbour search every step.
 TEST(TimeLoopAllocation, TheDamBreakStepAllocatesNothing) {
-  auto c = coarse("dam-break-bench", {"discretisation.spacing=0.04"});
-  c.scheme.reorder_interval = 5;
-  isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
-  for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
-  EXPECT_EQ(allocations_of_steps(sim, 20), 0) << "allocations in 20 steps of the coarse dam break";
+  EXPECT_EQ(allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04"}), 0);
 }
 
-// The paper's case (a Verlet list, particle shifting, the wall safeguard, the revolving
-// tank's pressure groups), renumbered every 5 steps.
+// The paper's case: a Verlet list, particle shifting, the wall safeguard, the revolving
+// tank's pressure groups.
 TEST(TimeLoopAllocation, ThePaperCaseStepAllocatesNothing) {
-  auto c = coarse("revolving-tank", {"discretisation.spacing=0.004"});
-  c.scheme.reorder_interval = 5;
-  isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
-  for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
-  EXPECT_EQ(allocations_of_steps(sim, 20), 0) << "allocations in 20 steps of the coarse revolving tank";
+  EXPECT_EQ(allocations_of_case("revolving-tank", {"discretisation.spacing=0.004"}), 0);
 }
 
 // The dam break with conjugate gradients and BoomerAMG, the set-up kept for up to 10 steps.
 TEST(TimeLoopAllocation, TheMultigridStepAllocatesNothingOnOurSide) {
-  auto c = coarse("dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg",
-                                      "pressure.preconditioner=amg"});
-  c.scheme.reorder_interval = 5;
-  isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
-  for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
-  EXPECT_EQ(allocations_of_steps(sim, 20), 0) << "allocations in 20 steps of the coarse dam break with multigrid";
+  EXPECT_EQ(allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg",
+                                                    "pressure.preconditioner=amg"}),
+            0);
 }
 
 // The paper's case with the implicit viscous step (its own matrix and CG solve).
 TEST(TimeLoopAllocation, TheImplicitViscousStepAllocatesNothing) {
-  auto c = coarse("revolving-tank", {"discretisation.spacing=0.004", "time.viscous_scheme=implicit"});
-  c.scheme.reorder_interval = 5;
-  isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
-  for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
-  EXPECT_EQ(allocations_of_steps(sim, 20), 0) << "allocations in 20 steps with the implicit viscous step";
+  EXPECT_EQ(allocations_of_case("revolving-tank", {"discretisation.spacing=0.004", "time.viscous_scheme=implicit"}),
+            0);
 }
