@@ -3,6 +3,7 @@
 #include "isph/core/growth.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -162,6 +163,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
   // would need a second copy of the whole list (a third of the search's memory at 300k
   // particles). Every particle's list, and the whole CSR, is the same for any number of
   // threads. The nearest-image test is chosen once, outside the loops.
+  std::atomic<bool> mismatch{false};  // set by any thread that finds a disagreement
   auto passes = [&]<bool Wrap>() {
     const Periodicity<D> per = periodic_;
     // Component by component, not through Eigen's packet operations, which the compiler
@@ -213,7 +215,11 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
             w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
           }
         });
-        std::copy_n(row.data(), w, out.indices.data() + out.offsets[i]);
+        // The two passes apply the same test to the same candidates; should they ever
+        // disagree, the list is not overrun and the search fails below.
+        const auto counted = static_cast<std::size_t>(out.offsets[i + 1] - out.offsets[i]);
+        if (w != counted) mismatch.store(true, std::memory_order_relaxed);
+        std::copy_n(row.data(), std::min(w, counted), out.indices.data() + out.offsets[i]);
       }
     }
   };
@@ -221,6 +227,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
     passes.template operator()<true>();
   else
     passes.template operator()<false>();
+  if (mismatch) throw std::logic_error("CellList::neighbors: the counting and the filling pass disagree");
 }
 
 template <int D>
