@@ -178,9 +178,9 @@ io::Schema make_schema() {
 
   s.add(word("pressure.source", "divergence-free", {"divergence-free", "density-invariant"},
              "source of the pressure Poisson equation (Eq. 5): the paper's divergence-free form, or Shao & Lo's"));
-  s.add(word("pressure.solver", "bicgstab", {"bicgstab", "eigen-bicgstab", "cg"},
-             "iterative solver: the paper's BiCGSTAB (own, parallel), the same from Eigen, or conjugate "
-             "gradients (symmetric positive definite systems)"));
+  s.add(word("pressure.solver", "bicgstab", {"bicgstab", "eigen-bicgstab", "cg", "eigen-cg"},
+             "iterative solver: the paper's BiCGSTAB (own, parallel), the same from Eigen, conjugate gradients "
+             "(own, parallel; symmetric positive definite systems), or the same from Eigen"));
   s.add(word("pressure.preconditioner", "jacobi", {"jacobi", "amg"},
              "preconditioner: the paper's Jacobi (diagonal), or algebraic multigrid (one hypre BoomerAMG V-cycle; "
              "for large cases, and with pressure.solver = cg where the matrix is symmetric positive definite)"));
@@ -313,6 +313,7 @@ CaseSetup build_case(const io::Parameters& p) {
   {
     const std::string solver = p.string("pressure.solver");
     s.solver.type = solver == "cg"               ? linalg::SolverType::cg
+                    : solver == "eigen-cg"       ? linalg::SolverType::eigen_cg
                     : solver == "eigen-bicgstab" ? linalg::SolverType::eigen_bicgstab
                                                  : linalg::SolverType::bicgstab;
   }

@@ -263,7 +263,7 @@ Real mean_diagonal(const SparseMatrix& A) {
 // The Krylov iterations on (A, b) from x, preconditioned by the set-up hierarchy `amg`.
 int krylov(HYPRE_Solver amg, const Matrix& A, const ParVector& b, const ParVector& x, const SolverSettings& s) {
   HYPRE_Int iterations = 0;
-  if (s.type == SolverType::cg) {
+  if (s.type == SolverType::cg || s.type == SolverType::eigen_cg) {
     HypreSolver pcg(HYPRE_ParCSRPCGDestroy);
     check(HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, pcg.out()), "ParCSRPCGCreate");
     check(HYPRE_PCGSetTol(pcg.get(), s.tolerance), "PCGSetTol");

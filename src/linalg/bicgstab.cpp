@@ -12,47 +12,21 @@
 
 #include "isph/core/growth.hpp"
 #include "isph/linalg/solver.hpp"
+#include "row_kernels.hpp"
 
 namespace isph::linalg {
 
 namespace {
 
-constexpr Eigen::Index block_rows = 256;  ///< rows per partial sum of a dot product
 // Partial sums per block. Consecutive reductions use different slots: a thread that has
 // read one total may run on into the next loop and write its partials while another
 // thread is still summing the previous ones (there is no barrier between them).
 constexpr Eigen::Index slots = 7;
 
-/// (A u)_i for row i of a compressed row-major matrix.
-inline Real row_times(const SparseMatrix& A, Eigen::Index i, const Real* u) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const Real* val = A.valuePtr();
-  // Four interleaved partial sums: a row holds a few dozen entries, and one running sum
-  // would make every addition wait for the one before it.
-  Real s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int k = outer[i];
-  const int end = outer[i + 1];
-  for (; k + 3 < end; k += 4) {
-    s0 += val[k] * u[inner[k]];
-    s1 += val[k + 1] * u[inner[k + 1]];
-    s2 += val[k + 2] * u[inner[k + 2]];
-    s3 += val[k + 3] * u[inner[k + 3]];
-  }
-  for (; k < end; ++k) s0 += val[k] * u[inner[k]];
-  return (s0 + s1) + (s2 + s3);
-}
-
-/// A barrier of the enclosing parallel region, skipped in a team of one thread. libgomp
-/// makes a futex system call at every barrier even in a team of one (measured 1.25 us
-/// per barrier on the CI machine's virtual CPUs, against 0.2 us for the loop it ends;
-/// the paper's case passes about 140 of them per step), so the loops are `nowait` and
-/// the barriers explicit.
-inline void team_barrier() {
-  if (omp_get_num_threads() > 1) {
-#pragma omp barrier
-  }
-}
+using detail::block_rows;
+using detail::inverse_diagonal;
+using detail::row_times;
+using detail::team_barrier;
 
 }  // namespace
 
@@ -63,10 +37,6 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
   for (std::vector<Real>* w : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_, &dinv_})
     resize_discarding(*w, static_cast<std::size_t>(n));
   partial_.resize(static_cast<std::size_t>(slots * nb));
-
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const Real* val = A.valuePtr();
 
   const Real eps2 = std::numeric_limits<Real>::epsilon() * std::numeric_limits<Real>::epsilon();
   const Real tol = s.tolerance;
@@ -102,11 +72,7 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
       Real rr = 0.0, bb = 0.0;
       const Eigen::Index end = std::min(n, (q + 1) * block_rows);
       for (Eigen::Index i = q * block_rows; i < end; ++i) {
-        // The Jacobi preconditioner: 1 / diagonal (1 where the diagonal is zero, as Eigen's).
-        Real d = 0.0;
-        for (int k = outer[i]; k < outer[i + 1]; ++k)
-          if (inner[k] == i) d += val[k];
-        dinv[i] = d != 0.0 ? 1.0 / d : 1.0;
+        dinv[i] = inverse_diagonal(A, i);  // the Jacobi preconditioner
         r[i] = bv[i] - row_times(A, i, xv);
         r0[i] = r[i];
         p[i] = 0.0;

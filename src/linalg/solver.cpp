@@ -38,10 +38,11 @@ SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const Solve
 
 Solver::Solver() = default;
 Solver::~Solver() = default;
-Solver::Solver(const Solver& other) : bicgstab_(other.bicgstab_) {}
+Solver::Solver(const Solver& other) : bicgstab_(other.bicgstab_), cg_(other.cg_) {}
 Solver& Solver::operator=(const Solver& other) {
   if (this != &other) {
     bicgstab_ = other.bicgstab_;
+    cg_ = other.cg_;
     amg_.reset();
   }
   return *this;
@@ -64,7 +65,8 @@ SolveResult Solver::solve(const SparseMatrix& A, const Vector& b, Vector& x, con
     if (!amg_) amg_ = std::make_unique<AmgSolver>();
     return amg_->solve(A, b, x, s, space);
   }
-  if (s.type == SolverType::cg) {
+  if (s.type == SolverType::cg) return cg_.solve(A, b, x, s);
+  if (s.type == SolverType::eigen_cg) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>> cg;
     return run(cg, A, b, x, s);
   }

@@ -110,7 +110,7 @@ linalg::SolveResult ImplicitViscosity<D>::solve(const std::vector<Vec<D>>& rhs, 
       b_[r] = mass_[r] * rhs[i][c] + boundary_[r][c];
       x_[r] = v[i][c];  // warm start
     }
-    const auto res = linalg::solve(A_, b_, x_, cg);
+    const auto res = solver_.solve(A_, b_, x_, cg);
     total.iterations += res.iterations;
     total.residual = std::max(total.residual, res.residual);
     total.converged = total.converged && res.converged;

@@ -1,14 +1,23 @@
-// The time loop allocates nothing once the sizes of its arrays have settled: every stage
-// keeps its storage from one step to the next (the neighbour list, the pair cache, the
-// matrix and its builder, the solver's vectors, the renumbering's scratch). This
-// executable replaces the global operator new, so it counts every allocation made
-// through it, the C++ standard library's included, while a test asks it to. hypre and the
-// OpenMP runtime allocate through malloc and are not counted: for the multigrid solve this
-// shows that the project's side of it (the row space, the vectors it hands over) keeps
-// its storage, not that hypre does.
+// The time loop's allocations once the sizes of its arrays have settled: every stage keeps
+// its storage from one step to the next (the neighbour list, the pair cache, the matrix's
+// entries and its builder, the solvers' work vectors, the renumbering's scratch). This
+// executable replaces the global operator new and, outside AddressSanitizer builds (whose
+// runtime owns malloc), malloc and its kin, and counts the calls made while a test asks.
+//
+// - operator new (every std::vector, the project's containers): none.
+// - malloc: Eigen allocates its dense vectors and a sparse matrix's row index with malloc
+//   and has no capacity to keep, so the pressure system's right-hand side, its solution and
+//   the matrix's row index are allocated anew whenever the number of unknowns changes
+//   (nearly every step: the free surface moves), three a step; the implicit viscous system,
+//   whose rows are the fluid particles, keeps its size. The tests hold the count to that
+//   (measured: 42 to 57 in 20 steps). hypre allocates its matrix, its
+//   vectors and the Krylov solver at every solve; the multigrid test counts operator new
+//   only.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <string>
@@ -17,16 +26,67 @@
 #include "isph/case/case.hpp"
 #include "isph/scheme/simulation.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define ISPH_COUNT_MALLOC 0
+#else
+#define ISPH_COUNT_MALLOC 1
+#endif
+
 namespace {
 
 std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
+std::atomic<long> news{0};     ///< operator new calls while counting
+std::atomic<long> mallocs{0};  ///< malloc, calloc, realloc and aligned allocations, not by operator new
+
+void count(std::atomic<long>& c) {
+  if (counting.load(std::memory_order_relaxed)) c.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+#if ISPH_COUNT_MALLOC
+extern "C" {
+// glibc's own entry points, which the replacements forward to.
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t size) {
+  count(mallocs);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count(mallocs);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count(mallocs);
+  return __libc_realloc(p, size);
+}
+int posix_memalign(void** out, std::size_t align, std::size_t size) {
+  count(mallocs);
+  *out = __libc_memalign(align, size);
+  return *out != nullptr ? 0 : ENOMEM;
+}
+void* aligned_alloc(std::size_t align, std::size_t size) {
+  count(mallocs);
+  return __libc_memalign(align, size);
+}
+}
+#endif
+
+namespace {
 
 void* allocate(std::size_t size, std::size_t align) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  count(news);
   if (size == 0) size = 1;
+#if ISPH_COUNT_MALLOC
+  void* p = align > alignof(std::max_align_t) ? __libc_memalign(align, size) : __libc_malloc(size);
+#else
   void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (size + align - 1) / align * align)
                                               : std::malloc(size);
+#endif
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
@@ -83,12 +143,16 @@ void restore(isph::Simulation<2>& sim, const Saved& s) {
   sim.set_clock(s.t, s.step);
 }
 
+struct Counts {
+  long news = 0, mallocs = 0;
+};
+
 /// Allocations made by `steps` steps of `sim`, each at its stable step, from a saved state
 /// after the same steps from it have been run twice: the second time takes the very
 /// steps the counted run takes (the neighbour data, which a restore drops, is rebuilt the
 /// same way), so every array has already grown to the largest size these steps need and
 /// an allocation left in the window is one the step makes every time.
-long allocations_of_steps(isph::Simulation<2>& sim, int steps) {
+Counts allocations_of_steps(isph::Simulation<2>& sim, int steps) {
   const Saved start = save(sim);
   auto run = [&] {
     for (int k = 0; k < steps; ++k) sim.advance(sim.stable_time_step());
@@ -98,58 +162,83 @@ long allocations_of_steps(isph::Simulation<2>& sim, int steps) {
   run();
   const Saved end_of_second = save(sim);
   restore(sim, start);
-  allocations = 0;
+  news = 0;
+  mallocs = 0;
   counting = true;
   run();
   counting = false;
+  const Counts c{news.load(), mallocs.load()};
+  std::printf("[ alloc    ] %d steps: operator new %ld, malloc %ld%s\n", steps, c.news, c.mallocs,
+              ISPH_COUNT_MALLOC ? "" : " (not counted in this build)");
   // The counted steps are the second run's steps: the same state at the end.
   EXPECT_EQ(sim.particles().x, end_of_second.x);
   EXPECT_EQ(sim.particles().p, end_of_second.p);
-  return allocations.load();
+  return c;
 }
 
 /// Allocations of 20 steps (allocations_of_steps) of a built-in case at a coarse spacing,
 /// renumbered every 5 steps so that the window holds four renumberings, after 30 steps.
-long allocations_of_case(const std::string& name, const std::vector<std::string>& overrides) {
+constexpr int window = 20;
+
+Counts allocations_of_case(const std::string& name, const std::vector<std::string>& overrides) {
   auto c = isph::build_case(isph::load_case(name, overrides));
   c.scheme.reorder_interval = 5;
   isph::Simulation<2> sim(c.scene.particles, c.scene.bodies, c.scheme);
   for (int k = 0; k < 30; ++k) sim.advance(sim.stable_time_step());
-  return allocations_of_steps(sim, 20);
+  return allocations_of_steps(sim, window);
 }
 
 }  // namespace
 
-// The counter counts: a vector that grows in the window is seen.
-TEST(TimeLoopAllocation, TheCounterSeesAnAllocation) {
-  allocations = 0;
+// The counters count: a vector that grows in the window, and a malloc.
+TEST(TimeLoopAllocation, TheCountersSeeAnAllocation) {
+  news = 0;
+  mallocs = 0;
   counting = true;
   std::vector<double> grown(1000);
+  void* raw = std::malloc(64);
   counting = false;
-  EXPECT_GE(allocations.load(), 1);
+  std::free(raw);
+  EXPECT_EQ(news.load(), 1);
+  if (ISPH_COUNT_MALLOC) {
+    EXPECT_EQ(mallocs.load(), 1);
+  }
   EXPECT_EQ(grown.size(), 1000u);
 }
 
 // The dam break: a fresh neighbour search every step.
-TEST(TimeLoopAllocation, TheDamBreakStepAllocatesNothing) {
-  EXPECT_EQ(allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04"}), 0);
+TEST(TimeLoopAllocation, TheDamBreakStep) {
+  const auto c = allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
 }
 
 // The paper's case: a Verlet list, particle shifting, the wall safeguard, the revolving
 // tank's pressure groups.
-TEST(TimeLoopAllocation, ThePaperCaseStepAllocatesNothing) {
-  EXPECT_EQ(allocations_of_case("revolving-tank", {"discretisation.spacing=0.004"}), 0);
+TEST(TimeLoopAllocation, ThePaperCaseStep) {
+  const auto c = allocations_of_case("revolving-tank", {"discretisation.spacing=0.004"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
 }
 
-// The dam break with conjugate gradients and BoomerAMG, the set-up kept for up to 10 steps.
-TEST(TimeLoopAllocation, TheMultigridStepAllocatesNothingOnOurSide) {
-  EXPECT_EQ(allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg",
-                                                    "pressure.preconditioner=amg"}),
-            0);
+// The dam break with the project's conjugate gradients and Jacobi.
+TEST(TimeLoopAllocation, TheConjugateGradientStep) {
+  const auto c = allocations_of_case("dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
 }
 
 // The paper's case with the implicit viscous step (its own matrix and CG solve).
-TEST(TimeLoopAllocation, TheImplicitViscousStepAllocatesNothing) {
-  EXPECT_EQ(allocations_of_case("revolving-tank", {"discretisation.spacing=0.004", "time.viscous_scheme=implicit"}),
-            0);
+TEST(TimeLoopAllocation, TheImplicitViscousStep) {
+  const auto c = allocations_of_case("revolving-tank", {"discretisation.spacing=0.004", "time.viscous_scheme=implicit"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
+}
+
+// The dam break with conjugate gradients and BoomerAMG, the set-up kept for up to 10 steps:
+// the project's side of the hand-over (hypre allocates through malloc at every solve).
+TEST(TimeLoopAllocation, TheMultigridStepOnTheProjectsSide) {
+  const auto c = allocations_of_case(
+      "dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg", "pressure.preconditioner=amg"});
+  EXPECT_EQ(c.news, 0);
 }

@@ -349,6 +349,7 @@ INSTANTIATE_TEST_SUITE_P(Krylov, SolverTest,
                          ::testing::Values(SolverCase{SolverType::bicgstab, Preconditioner::jacobi, "bicgstab"},
                                            SolverCase{SolverType::eigen_bicgstab, Preconditioner::jacobi, "eigen_bicgstab"},
                                            SolverCase{SolverType::cg, Preconditioner::jacobi, "cg"},
+                                           SolverCase{SolverType::eigen_cg, Preconditioner::jacobi, "eigen_cg"},
                                            SolverCase{SolverType::bicgstab, Preconditioner::amg, "bicgstab_amg"},
                                            SolverCase{SolverType::cg, Preconditioner::amg, "cg_amg"}),
                          [](const ::testing::TestParamInfo<SolverCase>& i) { return std::string(i.param.name); });
@@ -725,6 +726,105 @@ TEST(OwnBicgstab, ReusedWorkspaceGivesTheSameResult) {
   const auto r2 = fresh.solve(A, rhs, x2, s);
   EXPECT_EQ(r1.iterations, r2.iterations);
   EXPECT_EQ((x1 - x2).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The Poisson matrix with each row and column scaled by its own factor in [0.5, 1.5]: still
+// symmetric positive definite, and the Jacobi scaling matters.
+SparseMatrix scaled_poisson(int n) {
+  const SparseMatrix P = poisson(n);
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<Real> u(0.5, 1.5);
+  Vector d(P.rows());
+  for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = u(gen);
+  SparseMatrix A = d.asDiagonal() * P * d.asDiagonal();
+  A.makeCompressed();
+  return A;
+}
+
+TEST(OwnCg, FollowsEigensRecurrence) {
+  // The own CG runs the recurrence of Eigen's (Jacobi preconditioning, the same stopping
+  // test on the recurrence's residual), so the two stop after the same number of
+  // iterations and agree to far better than the tolerance; they differ only in the order
+  // of the sums.
+  const SparseMatrix A = scaled_poisson(50);
+  ASSERT_GE(A.rows(), isph::linalg::BicgstabJacobi::parallel_min_rows);
+  std::mt19937 gen(13);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  Vector rhs(A.rows());
+  for (Eigen::Index i = 0; i < rhs.size(); ++i) rhs[i] = u(gen);
+  for (const Real tol : {1e-3, 1e-8}) {
+    SolverSettings s;
+    s.tolerance = tol;
+    s.type = SolverType::cg;
+    Vector x_own = Vector::Zero(rhs.size());
+    const auto own = isph::linalg::solve(A, rhs, x_own, s);
+    s.type = SolverType::eigen_cg;
+    Vector x_eigen = Vector::Zero(rhs.size());
+    const auto eig = isph::linalg::solve(A, rhs, x_eigen, s);
+    std::printf("[ solver   ] CG tol=%g: own %d iterations (residual %.3e), Eigen %d (%.3e)\n", tol, own.iterations,
+                own.residual, eig.iterations, eig.residual);
+    EXPECT_TRUE(own.converged);
+    EXPECT_TRUE(eig.converged);
+    EXPECT_EQ(own.iterations, eig.iterations);
+    EXPECT_LT((x_own - x_eigen).norm() / x_eigen.norm(), 1e-9);
+  }
+}
+
+TEST(OwnCg, SameResultForAnyThreadCount) {
+  const SparseMatrix A = scaled_poisson(60);
+  const Vector rhs = A * smooth_solution(60);
+  SolverSettings s;
+  s.type = SolverType::cg;
+  s.tolerance = 1e-8;
+  std::vector<Vector> xs;
+  std::vector<int> its;
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    Vector x = Vector::Zero(rhs.size());
+    isph::linalg::CgJacobi solver;
+    const auto r = solver.solve(A, rhs, x, s);
+    EXPECT_TRUE(r.converged);
+    xs.push_back(x);
+    its.push_back(r.iterations);
+  }
+  omp_set_num_threads(saved);
+  for (std::size_t k = 1; k < xs.size(); ++k) {
+    EXPECT_EQ(its[k], its[0]);
+    EXPECT_EQ((xs[k] - xs[0]).cwiseAbs().maxCoeff(), 0.0) << "threads " << k + 1;
+  }
+}
+
+TEST(OwnCg, ReusedWorkspaceGivesTheSameResult) {
+  isph::linalg::CgJacobi solver;
+  SolverSettings s;
+  s.type = SolverType::cg;
+  s.tolerance = 1e-8;
+  const SparseMatrix big = scaled_poisson(40);
+  Vector xb = Vector::Zero(big.rows());
+  solver.solve(big, big * smooth_solution(40), xb, s);
+  const SparseMatrix A = scaled_poisson(20);
+  const Vector rhs = A * smooth_solution(20);
+  Vector x1 = Vector::Zero(rhs.size()), x2 = Vector::Zero(rhs.size());
+  const auto r1 = solver.solve(A, rhs, x1, s);
+  isph::linalg::CgJacobi fresh;
+  const auto r2 = fresh.solve(A, rhs, x2, s);
+  EXPECT_EQ(r1.iterations, r2.iterations);
+  EXPECT_EQ((x1 - x2).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// A warm start that already meets the tolerance takes no iteration, as Eigen's does.
+TEST(OwnCg, AWarmStartWithinTheToleranceTakesNoIteration) {
+  const SparseMatrix A = scaled_poisson(30);
+  const Vector exact = smooth_solution(30);
+  const Vector rhs = A * exact;
+  SolverSettings s;
+  s.type = SolverType::cg;
+  Vector x = exact;
+  const auto r = isph::linalg::solve(A, rhs, x, s);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ((x - exact).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(SolverEmpty, EmptySystemConverges) {

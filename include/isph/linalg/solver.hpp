@@ -18,9 +18,10 @@ using SparseMatrix = Eigen::SparseMatrix<Real, Eigen::RowMajor, int>;
 using Vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
 
 /// bicgstab: the project's BiCGSTAB (the paper's solver); eigen_bicgstab: Eigen's, the
-/// same method, kept as the reference the own one is measured against; cg: conjugate
-/// gradients, for symmetric positive definite matrices.
-enum class SolverType { bicgstab, eigen_bicgstab, cg };
+/// same method, kept as the reference the own one is measured against; cg: the project's
+/// conjugate gradients, for symmetric positive definite matrices; eigen_cg: Eigen's, its
+/// reference.
+enum class SolverType { bicgstab, eigen_bicgstab, cg, eigen_cg };
 /// jacobi: the paper's (the diagonal); amg: one BoomerAMG V-cycle (hypre, linalg/amg.hpp).
 enum class Preconditioner { jacobi, amg };
 
@@ -74,6 +75,20 @@ class BicgstabJacobi {
   std::vector<Real> partial_;
 };
 
+/// Conjugate gradients with Jacobi preconditioning, the project's own (src/linalg/cg.cpp):
+/// Eigen's recurrence and stopping test, parallel as BicgstabJacobi is (one region, fused
+/// updates, block-ordered dot products: the same result for any thread count), one
+/// matrix-vector product and three barriers an iteration, and its work vectors kept
+/// between solves. For symmetric positive definite matrices.
+class CgJacobi {
+ public:
+  SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
+
+ private:
+  std::vector<Real> r_, z_, p_, q_, dinv_;
+  std::vector<Real> partial_;
+};
+
 /// Solves A x = b with the solver the settings name, starting from the x passed in (a warm
 /// start). The residual is recomputed from the returned x, not taken from the solver's
 /// recurrence. An object keeps the solvers' work space from one solve to the next.
@@ -93,6 +108,7 @@ class Solver {
 
  private:
   BicgstabJacobi bicgstab_;
+  CgJacobi cg_;
   std::unique_ptr<AmgSolver> amg_;  ///< made on the first AMG solve
 };
 

@@ -78,6 +78,7 @@ class ImplicitViscosity {
   linalg::CsrBuilder csr_;
   linalg::SparseMatrix A_;
   linalg::Vector b_, x_;  // one component at a time
+  linalg::Solver solver_;  ///< keeps its work vectors from one solve to the next
 };
 
 }  // namespace isph
