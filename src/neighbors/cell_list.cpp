@@ -157,9 +157,9 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
     const Vec<D>* xs = all ? sorted_x_.data() : subset_x_.data();
     for_each_range(x[i], start, [&](std::int64_t b, std::int64_t e) { on_range(sorted, xs, b, e); });
   };
-  // Two passes, so that the list is written once, in place: the first counts each
-  // particle's neighbours (a branch-free sum over positions read in sequence), the second
-  // writes them at the offsets the counts give. A single pass into per-thread buffers
+  // On more than one thread, two passes, so that the list is written once, in place: the
+  // first counts each particle's neighbours (a branch-free sum over positions read in
+  // sequence), the second writes them at the offsets the counts give. A single pass into per-thread buffers
   // would need a second copy of the whole list (a third of the search's memory at 300k
   // particles). Every particle's list, and the whole CSR, is the same for any number of
   // threads. The nearest-image test is chosen once, outside the loops.
@@ -178,6 +178,32 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       }
       return q < r2;
     };
+    if (omp_get_max_threads() == 1) {
+      // One thread: one pass that appends to the list itself, which has no second copy
+      // to avoid and so needs no counting pass. The same candidates in the same order:
+      // the same list. The writes past the last neighbour land in the list's spare room.
+      std::size_t w = 0;
+      for (std::int64_t i = 0; i < n; ++i) {
+        const Vec<D> xi = x[i];
+        const auto self = static_cast<std::int32_t>(i);
+        scan(i, [&](const std::int32_t* sorted, const Vec<D>* xs, std::int64_t b, std::int64_t e) {
+          const std::size_t need = w + static_cast<std::size_t>(e - b);
+          if (out.indices.size() < need) {
+            if (out.indices.capacity() < need) out.indices.reserve(need + need / 8);  // core/growth.hpp's rule
+            out.indices.resize(need);
+          }
+          std::int32_t* out_j = out.indices.data();
+          for (std::int64_t s = b; s < e; ++s) {
+            const std::int32_t j = sorted[s];
+            out_j[w] = j;
+            w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
+          }
+        });
+        out.offsets[i + 1] = static_cast<std::int64_t>(w);
+      }
+      out.indices.resize(w);
+      return;
+    }
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const Vec<D> xi = x[i];
