@@ -27,6 +27,7 @@ using detail::block_rows;
 using detail::inverse_diagonal;
 using detail::row_times;
 using detail::team_barrier;
+using detail::true_residual_blocks;
 
 }  // namespace
 
@@ -54,15 +55,8 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
   Real* xv = x.data();
   const Real* bv = b.data();
   int iterations = 0;
-  Real residual = 0.0;
-  bool finite = true;
 
-  // Sums of the k-th partial of every block, in block order: the same in every thread.
-  auto total = [&](int k) {
-    Real sum = 0.0;
-    for (Eigen::Index q = 0; q < nb; ++q) sum += part[slots * q + k];
-    return sum;
-  };
+  auto total = [&](int k) { return detail::block_total(part, slots, nb, k); };
 
 #pragma omp parallel if (n >= parallel_min_rows)
   {
@@ -179,33 +173,11 @@ SolveResult BicgstabJacobi::solve(const SparseMatrix& A, const Vector& b, Vector
       if (!std::isfinite(rr)) break;
     }
     // The verdict is on the true residual of the returned x, not the recurrence's.
-#pragma omp for schedule(static) nowait
-    for (Eigen::Index q = 0; q < nb; ++q) {
-      Real acc = 0.0;
-      bool ok = true;
-      const Eigen::Index end = std::min(n, (q + 1) * block_rows);
-      for (Eigen::Index i = q * block_rows; i < end; ++i) {
-        const Real e = bv[i] - row_times(A, i, xv);
-        acc += e * e;
-        ok = ok && std::isfinite(xv[i]);
-      }
-      part[slots * q + 5] = acc;
-      part[slots * q + 6] = ok ? 1.0 : 0.0;
-    }
-    team_barrier();
+    true_residual_blocks(A, bv, xv, part, slots, 5, 6);
 #pragma omp masked
-    {
-      iterations = it;
-      residual = std::sqrt(total(5));
-      for (Eigen::Index q = 0; q < nb; ++q) finite = finite && part[slots * q + 6] > 0.0;
-    }
+    iterations = it;
   }
-  const Real bn = b.norm();
-  SolveResult result;
-  result.iterations = iterations;
-  result.residual = bn > 0.0 ? residual / bn : residual;
-  result.converged = finite && result.residual <= 1.5 * tol;
-  return result;
+  return detail::verdict(iterations, part, slots, nb, 5, 6, b, tol);
 }
 
 }  // namespace isph::linalg

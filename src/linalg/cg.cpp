@@ -31,6 +31,7 @@ using detail::block_rows;
 using detail::inverse_diagonal;
 using detail::row_times;
 using detail::team_barrier;
+using detail::true_residual_blocks;
 
 }  // namespace
 
@@ -52,14 +53,8 @@ SolveResult CgJacobi::solve(const SparseMatrix& A, const Vector& b, Vector& x, c
   Real* xv = x.data();
   const Real* bv = b.data();
   int iterations = 0;
-  Real residual = 0.0;
-  bool finite = true;
 
-  auto total = [&](int k) {
-    Real sum = 0.0;
-    for (Eigen::Index c = 0; c < nb; ++c) sum += part[slots * c + k];
-    return sum;
-  };
+  auto total = [&](int k) { return detail::block_total(part, slots, nb, k); };
 
 #pragma omp parallel if (n >= BicgstabJacobi::parallel_min_rows)
   {
@@ -133,33 +128,11 @@ SolveResult CgJacobi::solve(const SparseMatrix& A, const Vector& b, Vector& x, c
       }
     }
     // The verdict is on the true residual of the returned x, not the recurrence's.
-#pragma omp for schedule(static) nowait
-    for (Eigen::Index c = 0; c < nb; ++c) {
-      Real acc = 0.0;
-      bool ok = true;
-      const Eigen::Index end = std::min(n, (c + 1) * block_rows);
-      for (Eigen::Index i = c * block_rows; i < end; ++i) {
-        const Real e = bv[i] - row_times(A, i, xv);
-        acc += e * e;
-        ok = ok && std::isfinite(xv[i]);
-      }
-      part[slots * c + 6] = acc;
-      part[slots * c + 7] = ok ? 1.0 : 0.0;
-    }
-    team_barrier();
+    true_residual_blocks(A, bv, xv, part, slots, 6, 7);
 #pragma omp masked
-    {
-      iterations = it;
-      residual = std::sqrt(total(6));
-      for (Eigen::Index c = 0; c < nb; ++c) finite = finite && part[slots * c + 7] > 0.0;
-    }
+    iterations = it;
   }
-  const Real bn = b.norm();
-  SolveResult result;
-  result.iterations = iterations;
-  result.residual = bn > 0.0 ? residual / bn : residual;
-  result.converged = finite && result.residual <= 1.5 * tol;
-  return result;
+  return detail::verdict(iterations, part, slots, nb, 6, 7, b, tol);
 }
 
 }  // namespace isph::linalg

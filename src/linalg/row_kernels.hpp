@@ -5,6 +5,9 @@
 // order give the same total for any thread count). Internal to src/linalg.
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "isph/linalg/solver.hpp"
 
 namespace isph::linalg::detail {
@@ -51,6 +54,52 @@ inline void team_barrier() {
   if (omp_get_num_threads() > 1) {
 #pragma omp barrier
   }
+}
+
+/// The sum of the k-th partial of every block, in block order: the same in every thread
+/// and for any thread count.
+inline Real block_total(const Real* part, Eigen::Index slots, Eigen::Index nb, int k) {
+  Real sum = 0.0;
+  for (Eigen::Index q = 0; q < nb; ++q) sum += part[slots * q + k];
+  return sum;
+}
+
+/// Inside a solver's parallel region: for each block of rows, the sum of (b - A x)_i^2 into
+/// partial slot `k_sum` and whether its x_i are all finite into `k_ok` (an orphaned
+/// worksharing loop; the barrier after it is the caller's).
+inline void true_residual_blocks(const SparseMatrix& A, const Real* b, const Real* x, Real* part, Eigen::Index slots,
+                                 int k_sum, int k_ok) {
+  const Eigen::Index n = A.rows();
+  const Eigen::Index nb = (n + block_rows - 1) / block_rows;
+#pragma omp for schedule(static) nowait
+  for (Eigen::Index q = 0; q < nb; ++q) {
+    Real acc = 0.0;
+    bool ok = true;
+    const Eigen::Index end = std::min(n, (q + 1) * block_rows);
+    for (Eigen::Index i = q * block_rows; i < end; ++i) {
+      const Real e = b[i] - row_times(A, i, x);
+      acc += e * e;
+      ok = ok && std::isfinite(x[i]);
+    }
+    part[slots * q + k_sum] = acc;
+    part[slots * q + k_ok] = ok ? 1.0 : 0.0;
+  }
+}
+
+/// After the region: the verdict of a solve on the true residual of the returned x (the
+/// partials of true_residual_blocks, summed in block order), with the allowance of 1.5
+/// times the tolerance for the round-off between it and the recurrence's.
+inline SolveResult verdict(int iterations, const Real* part, Eigen::Index slots, Eigen::Index nb, int k_sum, int k_ok,
+                           const Vector& b, Real tol) {
+  bool finite = true;
+  for (Eigen::Index q = 0; q < nb; ++q) finite = finite && part[slots * q + k_ok] > 0.0;
+  const Real residual = std::sqrt(block_total(part, slots, nb, k_sum));
+  const Real bn = b.norm();
+  SolveResult result;
+  result.iterations = iterations;
+  result.residual = bn > 0.0 ? residual / bn : residual;
+  result.converged = finite && result.residual <= 1.5 * tol;
+  return result;
 }
 
 }  // namespace isph::linalg::detail

@@ -653,50 +653,17 @@ TEST(AmgSolver, ASystemTheKeptHierarchyCannotCarryIsSolvedWithItsOwn) {
   EXPECT_EQ(amg.setups(), 2);
 }
 
-TEST(OwnBicgstab, FollowsEigensRecurrence) {
-  // The own BiCGSTAB runs the recurrence of Eigen's (right Jacobi preconditioning, the
-  // same stopping test), so the two stop after the same number of iterations and agree
-  // to far better than the tolerance; they differ only in the order of the sums.
-  const int n = 50;
-  const SparseMatrix A = convection_diffusion(n);
-  ASSERT_GE(A.rows(), isph::linalg::BicgstabJacobi::parallel_min_rows);
-  std::mt19937 gen(11);
-  std::uniform_real_distribution<Real> u(-1.0, 1.0);
-  Vector rhs(A.rows());
-  for (Eigen::Index i = 0; i < rhs.size(); ++i) rhs[i] = u(gen);
-  for (const Real tol : {1e-3, 1e-8}) {
-    SolverSettings s;
-    s.tolerance = tol;
-    s.type = SolverType::bicgstab;
-    Vector x_own = Vector::Zero(rhs.size());
-    const auto own = isph::linalg::solve(A, rhs, x_own, s);
-    s.type = SolverType::eigen_bicgstab;
-    Vector x_eigen = Vector::Zero(rhs.size());
-    const auto eig = isph::linalg::solve(A, rhs, x_eigen, s);
-    std::printf("[ solver   ] tol=%g: own %d iterations (residual %.3e), Eigen %d (%.3e)\n", tol, own.iterations,
-                own.residual, eig.iterations, eig.residual);
-    EXPECT_TRUE(own.converged);
-    EXPECT_TRUE(eig.converged);
-    EXPECT_EQ(own.iterations, eig.iterations);
-    // Round-off in the recurrences, amplified by at most a few tens of iterations.
-    EXPECT_LT((x_own - x_eigen).norm() / x_eigen.norm(), 1e-9);
-  }
-}
-
-TEST(OwnBicgstab, SameResultForAnyThreadCount) {
-  // Dot products are summed per fixed block of rows, in block order: 1, 2 and 3 threads
-  // give the same iterate bit for bit.
-  const SparseMatrix A = convection_diffusion(60);
-  const Vector rhs = A * smooth_solution(60);
-  SolverSettings s;
-  s.tolerance = 1e-6;
+// Solves with a fresh Own solver on 1, 2 and 3 threads: the same iterate bit for bit and the
+// same iteration count (dot products are summed per fixed block of rows, in block order).
+template <class Own>
+void expect_same_result_for_any_thread_count(const SparseMatrix& A, const Vector& rhs, const SolverSettings& s) {
   std::vector<Vector> xs;
   std::vector<int> its;
   const int saved = omp_get_max_threads();
   for (const int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
     Vector x = Vector::Zero(rhs.size());
-    isph::linalg::BicgstabJacobi solver;
+    Own solver;
     const auto r = solver.solve(A, rhs, x, s);
     EXPECT_TRUE(r.converged);
     xs.push_back(x);
@@ -709,23 +676,67 @@ TEST(OwnBicgstab, SameResultForAnyThreadCount) {
   }
 }
 
-TEST(OwnBicgstab, ReusedWorkspaceGivesTheSameResult) {
-  // The work vectors kept between solves (sized for a larger system first) do not leak
-  // into the next solve.
-  isph::linalg::BicgstabJacobi solver;
-  SolverSettings s;
-  s.tolerance = 1e-8;
-  const SparseMatrix big = convection_diffusion(40);
+// The work vectors an Own solver keeps between solves (sized for a larger system first) do
+// not leak into the next solve: the same result as a fresh solver.
+template <class Own, class Make>
+void expect_reused_workspace_is_clean(const Make& make_matrix, const SolverSettings& s) {
+  Own solver;
+  const SparseMatrix big = make_matrix(40);
   Vector xb = Vector::Zero(big.rows());
   solver.solve(big, big * smooth_solution(40), xb, s);
-  const SparseMatrix A = convection_diffusion(20);
+  const SparseMatrix A = make_matrix(20);
   const Vector rhs = A * smooth_solution(20);
   Vector x1 = Vector::Zero(rhs.size()), x2 = Vector::Zero(rhs.size());
   const auto r1 = solver.solve(A, rhs, x1, s);
-  isph::linalg::BicgstabJacobi fresh;
+  Own fresh;
   const auto r2 = fresh.solve(A, rhs, x2, s);
   EXPECT_EQ(r1.iterations, r2.iterations);
   EXPECT_EQ((x1 - x2).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The own solver `own` runs the recurrence of Eigen's `eigen` (Jacobi preconditioning,
+// the same stopping test), so the two stop after the same number of iterations and agree to
+// far better than the tolerance; they differ only in the order of the sums (round-off,
+// amplified by at most a few tens of iterations).
+void expect_follows_eigen(const SparseMatrix& A, SolverType own_type, SolverType eigen_type, unsigned seed) {
+  ASSERT_GE(A.rows(), isph::linalg::BicgstabJacobi::parallel_min_rows);
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  Vector rhs(A.rows());
+  for (Eigen::Index i = 0; i < rhs.size(); ++i) rhs[i] = u(gen);
+  for (const Real tol : {1e-3, 1e-8}) {
+    SolverSettings s;
+    s.tolerance = tol;
+    s.type = own_type;
+    Vector x_own = Vector::Zero(rhs.size());
+    const auto own = isph::linalg::solve(A, rhs, x_own, s);
+    s.type = eigen_type;
+    Vector x_eigen = Vector::Zero(rhs.size());
+    const auto eig = isph::linalg::solve(A, rhs, x_eigen, s);
+    std::printf("[ solver   ] tol=%g: own %d iterations (residual %.3e), Eigen %d (%.3e)\n", tol, own.iterations,
+                own.residual, eig.iterations, eig.residual);
+    EXPECT_TRUE(own.converged);
+    EXPECT_TRUE(eig.converged);
+    EXPECT_EQ(own.iterations, eig.iterations);
+    EXPECT_LT((x_own - x_eigen).norm() / x_eigen.norm(), 1e-9);
+  }
+}
+
+TEST(OwnBicgstab, FollowsEigensRecurrence) {
+  expect_follows_eigen(convection_diffusion(50), SolverType::bicgstab, SolverType::eigen_bicgstab, 11);
+}
+
+TEST(OwnBicgstab, SameResultForAnyThreadCount) {
+  const SparseMatrix A = convection_diffusion(60);
+  SolverSettings s;
+  s.tolerance = 1e-6;
+  expect_same_result_for_any_thread_count<isph::linalg::BicgstabJacobi>(A, A * smooth_solution(60), s);
+}
+
+TEST(OwnBicgstab, ReusedWorkspaceGivesTheSameResult) {
+  SolverSettings s;
+  s.tolerance = 1e-8;
+  expect_reused_workspace_is_clean<isph::linalg::BicgstabJacobi>([](int n) { return convection_diffusion(n); }, s);
 }
 
 // The Poisson matrix with each row and column scaled by its own factor in [0.5, 1.5]: still
@@ -742,75 +753,22 @@ SparseMatrix scaled_poisson(int n) {
 }
 
 TEST(OwnCg, FollowsEigensRecurrence) {
-  // The own CG runs the recurrence of Eigen's (Jacobi preconditioning, the same stopping
-  // test on the recurrence's residual), so the two stop after the same number of
-  // iterations and agree to far better than the tolerance; they differ only in the order
-  // of the sums.
-  const SparseMatrix A = scaled_poisson(50);
-  ASSERT_GE(A.rows(), isph::linalg::BicgstabJacobi::parallel_min_rows);
-  std::mt19937 gen(13);
-  std::uniform_real_distribution<Real> u(-1.0, 1.0);
-  Vector rhs(A.rows());
-  for (Eigen::Index i = 0; i < rhs.size(); ++i) rhs[i] = u(gen);
-  for (const Real tol : {1e-3, 1e-8}) {
-    SolverSettings s;
-    s.tolerance = tol;
-    s.type = SolverType::cg;
-    Vector x_own = Vector::Zero(rhs.size());
-    const auto own = isph::linalg::solve(A, rhs, x_own, s);
-    s.type = SolverType::eigen_cg;
-    Vector x_eigen = Vector::Zero(rhs.size());
-    const auto eig = isph::linalg::solve(A, rhs, x_eigen, s);
-    std::printf("[ solver   ] CG tol=%g: own %d iterations (residual %.3e), Eigen %d (%.3e)\n", tol, own.iterations,
-                own.residual, eig.iterations, eig.residual);
-    EXPECT_TRUE(own.converged);
-    EXPECT_TRUE(eig.converged);
-    EXPECT_EQ(own.iterations, eig.iterations);
-    EXPECT_LT((x_own - x_eigen).norm() / x_eigen.norm(), 1e-9);
-  }
+  expect_follows_eigen(scaled_poisson(50), SolverType::cg, SolverType::eigen_cg, 13);
 }
 
 TEST(OwnCg, SameResultForAnyThreadCount) {
   const SparseMatrix A = scaled_poisson(60);
-  const Vector rhs = A * smooth_solution(60);
   SolverSettings s;
   s.type = SolverType::cg;
   s.tolerance = 1e-8;
-  std::vector<Vector> xs;
-  std::vector<int> its;
-  const int saved = omp_get_max_threads();
-  for (const int threads : {1, 2, 3}) {
-    omp_set_num_threads(threads);
-    Vector x = Vector::Zero(rhs.size());
-    isph::linalg::CgJacobi solver;
-    const auto r = solver.solve(A, rhs, x, s);
-    EXPECT_TRUE(r.converged);
-    xs.push_back(x);
-    its.push_back(r.iterations);
-  }
-  omp_set_num_threads(saved);
-  for (std::size_t k = 1; k < xs.size(); ++k) {
-    EXPECT_EQ(its[k], its[0]);
-    EXPECT_EQ((xs[k] - xs[0]).cwiseAbs().maxCoeff(), 0.0) << "threads " << k + 1;
-  }
+  expect_same_result_for_any_thread_count<isph::linalg::CgJacobi>(A, A * smooth_solution(60), s);
 }
 
 TEST(OwnCg, ReusedWorkspaceGivesTheSameResult) {
-  isph::linalg::CgJacobi solver;
   SolverSettings s;
   s.type = SolverType::cg;
   s.tolerance = 1e-8;
-  const SparseMatrix big = scaled_poisson(40);
-  Vector xb = Vector::Zero(big.rows());
-  solver.solve(big, big * smooth_solution(40), xb, s);
-  const SparseMatrix A = scaled_poisson(20);
-  const Vector rhs = A * smooth_solution(20);
-  Vector x1 = Vector::Zero(rhs.size()), x2 = Vector::Zero(rhs.size());
-  const auto r1 = solver.solve(A, rhs, x1, s);
-  isph::linalg::CgJacobi fresh;
-  const auto r2 = fresh.solve(A, rhs, x2, s);
-  EXPECT_EQ(r1.iterations, r2.iterations);
-  EXPECT_EQ((x1 - x2).cwiseAbs().maxCoeff(), 0.0);
+  expect_reused_workspace_is_clean<isph::linalg::CgJacobi>([](int n) { return scaled_poisson(n); }, s);
 }
 
 // A warm start that already meets the tolerance takes no iteration, as Eigen's does.
