@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <numeric>
 #include <string>
 #include <vector>
 
 #include "isph/core/error.hpp"
+#include "row_kernels.hpp"
 
 namespace isph::linalg {
 
@@ -73,7 +73,8 @@ struct Scratch {
 class Matrix {
  public:
   /// A itself, or with a space: A's rows at their places in a matrix of the space's size,
-  /// whose other rows are `fill` on the diagonal and nothing else.
+  /// whose other rows are `fill` on the diagonal and nothing else. scratch.rows holds the
+  /// places of A's rows (place_rows).
   Matrix(const SparseMatrix& A, const RowSpace* space, Real fill, Scratch& scratch) {
     const int m = static_cast<int>(A.rows());
     const int n = space != nullptr ? space->size : m;
@@ -97,10 +98,8 @@ class Matrix {
     check(HYPRE_IJMatrixSetDiagOffdSizes(m_, ncols.data(), offd.data()), "IJMatrixSetDiagOffdSizes");
     check(HYPRE_IJMatrixInitialize(m_), "IJMatrixInitialize");
     if (space == nullptr) {
-      auto& rows = scratch.cols;
-      rows.resize(static_cast<std::size_t>(n));
-      std::iota(rows.begin(), rows.end(), 0);
-      check(HYPRE_IJMatrixSetValues(m_, n, ncols.data(), rows.data(), inner, val), "IJMatrixSetValues");
+      // scratch.rows: the rows' places (place_rows), here 0 .. n-1.
+      check(HYPRE_IJMatrixSetValues(m_, n, ncols.data(), scratch.rows.data(), inner, val), "IJMatrixSetValues");
     } else {
       // Row by row, with the columns renumbered into the space, through a buffer of one
       // row: no second copy of the matrix.
@@ -231,13 +230,11 @@ void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetNumSweeps(amg, 1), "BoomerAMGSetNumSweeps");
 }
 
-// |b - A x| / |b|, row by row: no temporary vector.
+// |b - A x| / |b| of a compressed A, row by row: no temporary vector.
 Real relative_residual(const SparseMatrix& A, const Vector& b, const Vector& x) {
   Real sum = 0.0;
-  for (Eigen::Index r = 0; r < A.outerSize(); ++r) {
-    Real ax = 0.0;
-    for (SparseMatrix::InnerIterator it(A, r); it; ++it) ax += it.value() * x[it.col()];
-    const Real d = b[r] - ax;
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    const Real d = b[r] - detail::row_times(A, r, x.data());
     sum += d * d;
   }
   return std::sqrt(sum) / b.norm();
@@ -312,10 +309,6 @@ long AmgSolver::setups() const { return state_->setups; }
 SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s,
                              const RowSpace* space) {
   if (SolveResult r; settle_trivial(A, b, x, r)) return r;
-  // A warm start that already meets the tolerance needs neither the setup nor a cycle.
-  if (const Real r0 = relative_residual(A, b, x); r0 <= s.tolerance) return {0, r0, true};
-
-  start_hypre();
   SparseMatrix compressed;
   const SparseMatrix* M = &A;
   if (!A.isCompressed()) {
@@ -323,12 +316,16 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
     compressed.makeCompressed();
     M = &compressed;
   }
+  // A warm start that already meets the tolerance needs neither the setup nor a cycle.
+  if (const Real r0 = relative_residual(*M, b, x); r0 <= s.tolerance) return {0, r0, true};
+
+  start_hypre();
   // Without a space (or with a set-up for every solve) the system is solved as it is.
   const bool keep = space != nullptr && s.amg_setup_interval > 1;
   const RowSpace* sp = keep ? space : nullptr;
   State& st = *state_;
-  const Matrix hA(*M, sp, keep ? mean_diagonal(*M) : 1.0, st.scratch);
   place_rows(sp, b.size(), st.scratch.rows);
+  const Matrix hA(*M, sp, keep ? mean_diagonal(*M) : 1.0, st.scratch);
   const ParVector hb(b, sp, st.scratch.rows);
   ParVector hx(x, sp, st.scratch.rows);
 
@@ -351,7 +348,7 @@ SolveResult AmgSolver::solve(const SparseMatrix& A, const Vector& b, Vector& x, 
   };
   auto judge = [&] {
     hx.copy_to(x);
-    r.residual = relative_residual(A, b, x);
+    r.residual = relative_residual(*M, b, x);
     // As in linalg::solve: the verdict is on the true residual, with a small allowance
     // for the round-off between it and the solver's recurrence.
     r.converged = x.allFinite() && r.residual <= 1.5 * s.tolerance;

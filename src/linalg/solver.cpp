@@ -6,7 +6,6 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cstring>
-#include <numeric>
 
 namespace isph::linalg {
 

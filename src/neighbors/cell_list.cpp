@@ -178,6 +178,18 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       }
       return q < r2;
     };
+    // Writes every candidate of [b, e) at out_j[w...] and advances w only for a neighbour:
+    // no branch on the distance test, which fails for about half the candidates. The
+    // writes past the last neighbour need room for e - b entries after w. Returns the new w.
+    auto append_hits = [&hit](std::int32_t* out_j, std::size_t w, const Vec<D>& xi, std::int32_t self,
+                              const std::int32_t* sorted, const Vec<D>* xs, std::int64_t b, std::int64_t e) {
+      for (std::int64_t s = b; s < e; ++s) {
+        const std::int32_t j = sorted[s];
+        out_j[w] = j;
+        w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
+      }
+      return w;
+    };
     if (omp_get_max_threads() == 1) {
       // One thread: one pass that appends to the list itself, which has no second copy
       // to avoid and so needs no counting pass. The same candidates in the same order:
@@ -192,12 +204,7 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
             if (out.indices.capacity() < need) out.indices.reserve(need + need / 8);  // core/growth.hpp's rule
             out.indices.resize(need);
           }
-          std::int32_t* out_j = out.indices.data();
-          for (std::int64_t s = b; s < e; ++s) {
-            const std::int32_t j = sorted[s];
-            out_j[w] = j;
-            w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
-          }
+          w = append_hits(out.indices.data(), w, xi, self, sorted, xs, b, e);
         });
         out.offsets[i + 1] = static_cast<std::int64_t>(w);
       }
@@ -228,18 +235,12 @@ void CellList<D>::neighbors(const std::vector<Vec<D>>& x, NeighborList& out,
       for (std::int64_t i = 0; i < n; ++i) {
         const Vec<D> xi = x[i];
         const auto self = static_cast<std::int32_t>(i);
-        // Every candidate is written to the scratch row and the end advanced only for a
-        // neighbour: no branch on the distance test, which fails for about half the
-        // candidates. The row, not the list, takes the writes past the last neighbour.
+        // Into the scratch row: the row, not the list, takes the writes past the last
+        // neighbour.
         std::size_t w = 0;
         scan(i, [&](const std::int32_t* sorted, const Vec<D>* xs, std::int64_t b, std::int64_t e) {
           if (row.size() < w + static_cast<std::size_t>(e - b)) row.resize(w + static_cast<std::size_t>(e - b));
-          std::int32_t* out_j = row.data();
-          for (std::int64_t s = b; s < e; ++s) {
-            const std::int32_t j = sorted[s];
-            out_j[w] = j;
-            w += static_cast<std::size_t>(hit(xi, xs[s]) & (j != self));
-          }
+          w = append_hits(row.data(), w, xi, self, sorted, xs, b, e);
         });
         // The two passes apply the same test to the same candidates; should they ever
         // disagree, the list is not overrun and the search fails below.

@@ -92,6 +92,7 @@ struct DeterminismCase {
   const char* name;
   std::vector<std::string> overrides;
   int steps;
+  int reorder_interval;  ///< renumbering interval; 0: the case's own
 };
 
 class Determinism : public ::testing::TestWithParam<DeterminismCase> {};
@@ -100,7 +101,7 @@ TEST_P(Determinism, SameResultOnOneTwoAndThreeThreads) {
   const auto& param = GetParam();
   const auto params = load_case(param.name, param.overrides);
   auto setup = build_case(params);
-  if (std::string(param.name) == "dam-break-bench") setup.scheme.reorder_interval = 20;
+  if (param.reorder_interval > 0) setup.scheme.reorder_interval = param.reorder_interval;
   auto final_state = [&](int threads) {
     omp_set_num_threads(threads);
     Simulation<2> sim(setup.scene.particles, setup.scene.bodies, setup.scheme);
@@ -125,12 +126,12 @@ TEST_P(Determinism, SameResultOnOneTwoAndThreeThreads) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, Determinism,
-    ::testing::Values(DeterminismCase{"revolving-tank", {"discretisation.spacing=0.0025"}, 200},
-                      DeterminismCase{"dam-break-bench", {"discretisation.spacing=0.04"}, 60},
+    ::testing::Values(DeterminismCase{"revolving-tank", {"discretisation.spacing=0.0025"}, 200, 0},
+                      DeterminismCase{"dam-break-bench", {"discretisation.spacing=0.04"}, 60, 20},
                       DeterminismCase{"dam-break-bench",
                                       {"discretisation.spacing=0.04", "pressure.solver=cg",
                                        "pressure.preconditioner=amg"},
-                                      60}),
+                                      60, 20}),
     [](const ::testing::TestParamInfo<DeterminismCase>& p) {
       return std::string(p.param.name == std::string("revolving-tank") ? "paper_case" : "dam_break") +
              (p.param.overrides.size() > 1 ? "_amg" : "");
