@@ -65,3 +65,8 @@ add_test(NAME cli.validate_unknown_case COMMAND bash -c
   "\"$0\" validate no-such-case --out \"$1\" 2> \"$1.err\"; rc=$?; grep -q 'known: hydrostatic' \"$1.err\" && test $rc -eq 2"
   $<TARGET_FILE:isph_cli> ${CMAKE_CURRENT_BINARY_DIR}/validate_unknown)
 set_tests_properties(cli.validate_unknown_case PROPERTIES LABELS cli)
+
+# Behaviour unchanged, bit for bit: state hashes of eleven short runs against the recorded ones.
+add_executable(isph_regression_tests regression/test_bit_identical.cpp)
+target_link_libraries(isph_regression_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
+gtest_discover_tests(isph_regression_tests PROPERTIES LABELS case DISCOVERY_TIMEOUT 60)
