@@ -18,8 +18,8 @@
 #include "isph/core/error.hpp"
 #include "isph/geometry/scenes.hpp"
 #include "isph/io/atomic_file.hpp"
-#include "isph/io/gif.hpp"
-#include "isph/io/picture.hpp"
+#include "isph/render/gif.hpp"
+#include "isph/render/picture.hpp"
 #include "isph/run/runner.hpp"
 
 namespace isph::reproduce {

@@ -14,8 +14,8 @@
 #include "isph/io/append_file.hpp"
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/checkpoint.hpp"
-#include "isph/io/picture.hpp"
 #include "isph/io/vtk.hpp"
+#include "isph/render/picture.hpp"
 
 namespace isph {
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/temp_dir.hpp"
-#include "isph/io/gif.hpp"
+#include "isph/render/gif.hpp"
 
 namespace {
 

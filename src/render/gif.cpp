@@ -1,4 +1,4 @@
-#include "isph/io/gif.hpp"
+#include "isph/render/gif.hpp"
 
 #include <gif_lib.h>
 

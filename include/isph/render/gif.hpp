@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "isph/io/picture.hpp"
+#include "isph/render/picture.hpp"
 
 namespace isph::io {
 

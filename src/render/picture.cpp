@@ -1,4 +1,4 @@
-#include "isph/io/picture.hpp"
+#include "isph/render/picture.hpp"
 
 #include <cairo.h>
 

@@ -1,0 +1,3 @@
+# Wall and body motion laws (core).
+target_sources(isph_core PRIVATE
+  motion.cpp)

@@ -1,0 +1,7 @@
+# Files in and out (io): parameters, checkpoints, VTK, atomic and appended files.
+target_sources(isph_io PRIVATE
+  append_file.cpp
+  atomic_file.cpp
+  checkpoint.cpp
+  parameters.cpp
+  vtk.cpp)

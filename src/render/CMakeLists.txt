@@ -1,0 +1,4 @@
+# Pictures and animations (render), the only library that links Cairo and giflib.
+target_sources(isph_render PRIVATE
+  gif.cpp
+  picture.cpp)

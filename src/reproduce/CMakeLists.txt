@@ -1,0 +1,4 @@
+# isph reproduce: the paper's section 6 (studies).
+target_sources(isph_studies PRIVATE
+  metrics.cpp
+  reproduce.cpp)

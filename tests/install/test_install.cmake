@@ -1,0 +1,41 @@
+# `cmake --install` into a fresh prefix, then a project outside isph (consumer/) found
+# through find_package(isph), built against it and run; and the installed tool runs.
+#   cmake -DBUILD=<isph build> -DCONSUMER=<this folder>/consumer -DWORK=<scratch>
+#         [-DCXX=<compiler>] [-DLAUNCHER=<compiler launcher>] -P test_install.cmake
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${WORK})
+set(prefix ${WORK}/prefix)
+run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
+
+foreach(f bin/isph include/isph/case/case.hpp include/isph/render/picture.hpp)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+file(GLOB config ${prefix}/lib*/cmake/isph/isphConfig.cmake ${prefix}/lib/*/cmake/isph/isphConfig.cmake)
+if(NOT config)
+  message(FATAL_ERROR "no isphConfig.cmake under ${prefix}")
+endif()
+run("the installed isph cases" ${prefix}/bin/isph cases)
+if(NOT output MATCHES "hydrostatic")
+  message(FATAL_ERROR "the installed isph lists no hydrostatic case:\n${output}")
+endif()
+
+set(options -DCMAKE_PREFIX_PATH=${prefix})
+if(CXX)
+  list(APPEND options -DCMAKE_CXX_COMPILER=${CXX})
+endif()
+if(LAUNCHER)
+  list(APPEND options -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+run("configuring the consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/build ${options})
+run("building the consumer" ${CMAKE_COMMAND} --build ${WORK}/build)
+run("the consumer" ${WORK}/build/consumer)
+message(STATUS "${output}")
