@@ -34,6 +34,8 @@ function(isph_add_library name)
 endfunction()
 
 isph_add_library(core)
+# The headers are C++20, for this build and for a project that links the libraries.
+target_compile_features(isph_core PUBLIC cxx_std_20)
 target_include_directories(isph_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
