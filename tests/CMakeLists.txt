@@ -73,9 +73,11 @@ gtest_discover_tests(isph_regression_tests PROPERTIES LABELS case DISCOVERY_TIME
 
 # `cmake --install` into a scratch prefix, and a project outside isph that finds the
 # installed package (find_package(isph)), links the case layer and advances a case a step.
+# The consumer is compiled as this build is (a sanitizer build's flags included).
 add_test(NAME cli.install COMMAND ${CMAKE_COMMAND}
   -DBUILD=${PROJECT_BINARY_DIR} -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work -DCXX=${CMAKE_CXX_COMPILER}
-  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} "-DFLAGS=${CMAKE_CXX_FLAGS}"
+  "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.cmake)
 set_tests_properties(cli.install PROPERTIES LABELS cli TIMEOUT 300)

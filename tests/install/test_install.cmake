@@ -1,7 +1,8 @@
 # `cmake --install` into a fresh prefix, then a project outside isph (consumer/) found
 # through find_package(isph), built against it and run; and the installed tool runs.
 #   cmake -DBUILD=<isph build> -DCONSUMER=<this folder>/consumer -DWORK=<scratch>
-#         [-DCXX=<compiler>] [-DLAUNCHER=<compiler launcher>] -P test_install.cmake
+#         [-DCXX=<compiler>] [-DLAUNCHER=<compiler launcher>] [-DFLAGS=<CMAKE_CXX_FLAGS>]
+#         [-DLINK_FLAGS=<CMAKE_EXE_LINKER_FLAGS>] -P test_install.cmake
 function(run what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -34,6 +35,12 @@ if(CXX)
 endif()
 if(LAUNCHER)
   list(APPEND options -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+if(FLAGS)
+  list(APPEND options "-DCMAKE_CXX_FLAGS=${FLAGS}")
+endif()
+if(LINK_FLAGS)
+  list(APPEND options "-DCMAKE_EXE_LINKER_FLAGS=${LINK_FLAGS}")
 endif()
 run("configuring the consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${WORK}/build ${options})
 run("building the consumer" ${CMAKE_COMMAND} --build ${WORK}/build)
