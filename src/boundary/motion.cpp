@@ -4,19 +4,22 @@
 
 namespace isph {
 
-Real MotionLaw::angular_velocity(Real t) const {
+template <int D>
+Real MotionLawOf<D>::angular_velocity(Real t) const {
   if (kind == Kind::fixed) return 0.0;
   if (ramp_time > 0.0 && t < ramp_time) return omega * t / ramp_time;
   return omega;
 }
 
-Real MotionLaw::angular_acceleration(Real t) const {
+template <int D>
+Real MotionLawOf<D>::angular_acceleration(Real t) const {
   if (kind == Kind::fixed) return 0.0;
   if (ramp_time > 0.0 && t < ramp_time) return omega / ramp_time;
   return 0.0;
 }
 
-Real MotionLaw::angle(Real t) const {
+template <int D>
+Real MotionLawOf<D>::angle(Real t) const {
   if (kind == Kind::fixed) return 0.0;
   if (ramp_time > 0.0) {
     if (t < ramp_time) return 0.5 * omega * t * t / ramp_time;
@@ -25,35 +28,42 @@ Real MotionLaw::angle(Real t) const {
   return omega * t;
 }
 
-Vec2 MotionLaw::position(const Vec2& x0, Real t) const {
+template <int D>
+Vec<D> MotionLawOf<D>::position(const Vec<D>& x0, Real t) const {
   if (kind == Kind::fixed) return x0;
-  return centre + rotate(x0 - centre, angle(t));
+  return centre + rotation_at(t)(x0 - centre);
 }
 
-Vec2 MotionLaw::velocity(const Vec2& x, Real t) const {
-  const Real w = angular_velocity(t);
-  const Vec2 r = x - centre;
-  return {-w * r.y(), w * r.x()};  // omega e_z x r
+template <int D>
+Vec<D> MotionLawOf<D>::velocity(const Vec<D>& x, Real t) const {
+  return Dim<D>::cross(spin(t), Vec<D>(x - centre));  // Omega x r
 }
 
-Vec2 Body::velocity_at(const Vec2& x, Real t) const {
+template <int D>
+Vec<D> BodyOf<D>::velocity_at(const Vec<D>& x, Real t) const {
   switch (velocity.kind) {
-    case VelocityLaw::Kind::follow: return position.velocity(x, t);
-    case VelocityLaw::Kind::zero: return Vec2::Zero();
-    case VelocityLaw::Kind::constant: return velocity.constant;
-    case VelocityLaw::Kind::rotation: return velocity.rotation.velocity(x, t);
+    case VelocityLawOf<D>::Kind::follow: return position.velocity(x, t);
+    case VelocityLawOf<D>::Kind::zero: return Vec<D>::Zero();
+    case VelocityLawOf<D>::Kind::constant: return velocity.constant;
+    case VelocityLawOf<D>::Kind::rotation: return velocity.rotation.velocity(x, t);
   }
-  return Vec2::Zero();
+  return Vec<D>::Zero();
 }
 
-Real Body::velocity_spin(Real t) const {
+template <int D>
+Spin<D> BodyOf<D>::velocity_spin(Real t) const {
   switch (velocity.kind) {
-    case VelocityLaw::Kind::follow: return position.angular_velocity(t);
-    case VelocityLaw::Kind::rotation: return velocity.rotation.angular_velocity(t);
-    case VelocityLaw::Kind::zero:
-    case VelocityLaw::Kind::constant: return 0.0;
+    case VelocityLawOf<D>::Kind::follow: return position.spin(t);
+    case VelocityLawOf<D>::Kind::rotation: return velocity.rotation.spin(t);
+    case VelocityLawOf<D>::Kind::zero:
+    case VelocityLawOf<D>::Kind::constant: return Dim<D>::zero_spin();
   }
-  return 0.0;
+  return Dim<D>::zero_spin();
 }
+
+template struct MotionLawOf<2>;
+template struct MotionLawOf<3>;
+template struct BodyOf<2>;
+template struct BodyOf<3>;
 
 }  // namespace isph

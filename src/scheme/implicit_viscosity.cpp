@@ -135,6 +135,7 @@ void ImplicitViscosity<D>::apply_operator(const std::vector<Vec<D>>& v, std::vec
 
 // The kernels of AnyKernel<2>.
 template class ImplicitViscosity<2>;
+template class ImplicitViscosity<3>;
 template void ImplicitViscosity<2>::assemble(const CubicSpline<2>&, Real, Real, const std::vector<Vec<2>>&,
                                              const std::vector<Vec<2>>&, const std::vector<Real>&,
                                              const std::vector<Real>&, const NeighborList&,

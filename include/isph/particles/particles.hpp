@@ -2,9 +2,11 @@
 // Particle storage as a structure of arrays.
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "isph/core/types.hpp"
+#include "isph/particles/fields.hpp"
 
 namespace isph {
 
@@ -41,23 +43,30 @@ struct Particles {
   std::vector<Vec<D>> n0;   ///< wall particles: unit outward normal at t = 0 (zero otherwise)
   std::vector<Vec<D>> n;    ///< wall particles: the normal now
 
+  /// The registry of the particle set's fields: f(name, array) for each, in one list.
+  /// Adding a per-particle field is its member above and one line here; renumbering
+  /// (Simulation::reorder_particles), growth (add) and shrink_to_fit follow it, and an
+  /// output can write every field by name (FieldTraits gives its component count).
+  template <class F>
+  void for_each_field(F&& f) {
+    each_field(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    each_field(*this, f);
+  }
+
+  /// Stored particle indices (mirror) mapped through new_of[old] = new after a renumbering.
+  void remap_indices(const std::vector<std::int32_t>& new_of) {
+    for (auto& j : mirror)
+      if (j >= 0) j = new_of[static_cast<std::size_t>(j)];
+  }
+
   [[nodiscard]] std::size_t size() const { return x.size(); }
 
   /// Gives back the storage that add()'s growth left unused (up to half of every array).
   void shrink_to_fit() {
-    x.shrink_to_fit();
-    v.shrink_to_fit();
-    x0.shrink_to_fit();
-    m.shrink_to_fit();
-    rho.shrink_to_fit();
-    p.shrink_to_fit();
-    kind.shrink_to_fit();
-    body.shrink_to_fit();
-    mirror.shrink_to_fit();
-    free_surface.shrink_to_fit();
-    id.shrink_to_fit();
-    n0.shrink_to_fit();
-    n.shrink_to_fit();
+    for_each_field([](const char*, auto& a) { a.shrink_to_fit(); });
   }
 
   /// Appends one particle and returns its index.
@@ -65,19 +74,21 @@ struct Particles {
                   std::int32_t body_index = -1, std::int32_t mirror_index = -1,
                   const Vec<D>& normal = Vec<D>::Zero()) {
     const std::size_t i = x.size();
-    x.push_back(pos);
-    v.push_back(vel);
-    x0.push_back(pos);
-    m.push_back(mass);
-    rho.push_back(density);
-    p.push_back(0.0);
-    kind.push_back(k);
-    body.push_back(body_index);
-    mirror.push_back(mirror_index);
-    free_surface.push_back(0);
-    id.push_back(static_cast<std::int64_t>(i));
-    n0.push_back(normal);
-    n.push_back(normal);
+    // Every field grows by its zero, then the given values are set.
+    for_each_field([](const char*, auto& a) {
+      a.push_back(FieldTraits<typename std::decay_t<decltype(a)>::value_type>::zero());
+    });
+    x[i] = pos;
+    v[i] = vel;
+    x0[i] = pos;
+    m[i] = mass;
+    rho[i] = density;
+    kind[i] = k;
+    body[i] = body_index;
+    mirror[i] = mirror_index;
+    id[i] = static_cast<std::int64_t>(i);
+    n0[i] = normal;
+    n[i] = normal;
     return i;
   }
 
@@ -95,6 +106,24 @@ struct Particles {
     std::size_t c = 0;
     for (Kind q : kind) c += (q == k);
     return c;
+  }
+
+ private:
+  template <class Self, class F>
+  static void each_field(Self& s, F& f) {
+    f("x", s.x);
+    f("v", s.v);
+    f("x0", s.x0);
+    f("m", s.m);
+    f("rho", s.rho);
+    f("p", s.p);
+    f("kind", s.kind);
+    f("body", s.body);
+    f("mirror", s.mirror);
+    f("free_surface", s.free_surface);
+    f("id", s.id);
+    f("n0", s.n0);
+    f("n", s.n);
   }
 };
 

@@ -57,18 +57,28 @@ enum class ViscousScheme { forward_euler, backward_euler };
 
 /// The frame the equations are solved in. In the frame turning with `rotation`,
 /// gravity turns, and the centrifugal, Coriolis and Euler forces are body forces.
-struct FrameSettings {
+template <int D>
+struct FrameSettingsOf {
   bool rotating = false;
-  MotionLaw rotation;
+  MotionLawOf<D> rotation;
   bool centrifugal = true;
   bool coriolis = true;
   bool euler = true;
 };
 
-struct SchemeSettings {
+/// Gravity along the last axis, downward.
+template <int D>
+Vec<D> standard_gravity() {
+  Vec<D> g = Vec<D>::Zero();
+  g[D - 1] = -9.81;
+  return g;
+}
+
+template <int D>
+struct SchemeSettingsOf {
   Real rho0 = 1260.0;   ///< reference density [kg/m^3]
   Real mu = 0.974;      ///< dynamic viscosity [Pa s]
-  Vec2 gravity{0.0, -9.81};  ///< in the inertial frame [m/s^2]
+  Vec<D> gravity = standard_gravity<D>();  ///< in the inertial frame [m/s^2]
   Real dx = 0.001;      ///< particle spacing [m]
   Real h_over_dx = 1.3;
   /// Verlet skin of the neighbour search, in spacings: the candidates within 2h + skin
@@ -107,9 +117,9 @@ struct SchemeSettings {
   /// The implicit viscous solve: conjugate gradients + Jacobi, relative residual 1e-6.
   linalg::SolverSettings viscous_solver{linalg::SolverType::cg, linalg::Preconditioner::jacobi, 1e-6, 1000};
   Real max_dt = 1.0;          ///< upper bound on the step [s]
-  FrameSettings frame;
+  FrameSettingsOf<D> frame;
   /// Periodic axes of the domain (none by default).
-  Periodicity<2> periodic;
+  Periodicity<D> periodic;
   /// Every this many steps the particles are renumbered along a space-filling curve over
   /// the neighbour cells (Simulation::reorder_particles); 0 = never. Not physics: it
   /// changes only the order of sums, so results agree to round-off (docs/numerics.md).
@@ -118,5 +128,9 @@ struct SchemeSettings {
   [[nodiscard]] Real h() const { return h_over_dx * dx; }
   [[nodiscard]] Real nu() const { return mu / rho0; }
 };
+
+// The case layer is two-dimensional.
+using FrameSettings = FrameSettingsOf<2>;
+using SchemeSettings = SchemeSettingsOf<2>;
 
 }  // namespace isph

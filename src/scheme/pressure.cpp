@@ -1,0 +1,313 @@
+#include "isph/scheme/pressure.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <limits>
+
+#include <omp.h>
+
+#include "isph/operators/operators.hpp"
+#include "isph/scheme/simulation.hpp"
+
+namespace isph {
+
+template <int D>
+PressureProjection<D>::PressureProjection(std::size_t n) {
+  div_.assign(n, 0.0);
+  is_unknown_.assign(n, 0);
+  unknown_of_.assign(n, -1);
+  column_.assign(n, -1);
+  want_div_.assign(n, 0);
+}
+
+template <int D>
+void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepFields<D>& f,
+                                     const WallModel<D>& walls, const NeighborList& nl, const PairCache<D>& pc,
+                                     const CellList<D>& cells, const SchemeSettingsOf<D>& s, StepReport& report) {
+  const std::size_t n = p.size();
+  const auto& is_fluid = f.is_fluid;
+  const auto& rho_op = f.rho_op;
+  // Unknowns: fluid and wall particles off the free surface. Free-surface particles
+  // are Dirichlet p = 0; a dummy particle takes its wall particle's pressure
+  // (homogeneous Neumann, paper section 5.1), so it is folded into that column.
+  int rows = 0;
+  const auto nn = static_cast<std::int64_t>(n);
+  std::int64_t surface = 0;
+#pragma omp parallel for schedule(static) reduction(+ : surface)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    if (is_fluid[i]) {
+      is_unknown_[i] = !p.free_surface[i];
+      surface += p.free_surface[i];
+      continue;
+    }
+    // A wall particle with no dummy column carries no mass and no equation. A wall
+    // group whose fluid neighbours are all on the free surface is on the free surface
+    // itself (p = 0): its only couplings would be Dirichlet ones, and p = rhs / diag
+    // from a handful of surface particles is noise that splashes them off the wall.
+    bool wet = false;
+    if (p.kind[i] == Kind::wall && walls.group_end(i) > 0) {
+      for (auto g = walls.group_begin(i); g < walls.group_end(i) && !wet; ++g) {
+        const auto q = walls.group_member(i, g);
+        for (auto e = nl.begin(q); e < nl.end(q) && !wet; ++e) {
+          const auto j = nl.indices[e];
+          wet = is_fluid[j] && !p.free_surface[j];
+        }
+      }
+    }
+    is_unknown_[i] = wet;
+  }
+  // Unknowns numbered cell by cell (the neighbour search's order), not by particle
+  // index: a row's neighbours are visited cell by cell, so the solver reads its
+  // vectors almost in order.
+  // With a kept AMG hierarchy, row_place_ records the particle of each unknown.
+  row_place_.clear();
+  const bool place_rows = keep_amg(s);
+  for (const auto i : cells.order()) {
+    unknown_of_[i] = is_unknown_[i] ? rows++ : -1;
+    if (place_rows && is_unknown_[i]) row_place_.push_back(static_cast<int>(i));
+  }
+  // The column each particle's pressure enters: its own unknown, or for a dummy its
+  // wall particle's (-1: Dirichlet p = 0 on the free surface, or no equation).
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i)
+    column_[i] = unknown_of_[p.kind[i] == Kind::dummy ? static_cast<std::size_t>(p.mirror[i]) : i];
+  // The divergence is needed at every particle of an unknown's group.
+  for (std::size_t i = 0; i < n; ++i)
+    want_div_[i] = is_unknown_[i] || (p.kind[i] == Kind::dummy && is_unknown_[p.mirror[i]]);
+  // At a boundary particle only its fluid neighbours count, as in the Laplacian: the
+  // velocity jump between two bodies (the turning tank's dummies beside the barrel's at
+  // rest) is not a source of the fluid's pressure. Counted, it gave the corner wall
+  // groups, which touch few fluid particles, large spurious negative pressures.
+  ops::velocity_divergence<D>(pc, f.v_star, p.m, rho_op, nl, want_div_, div_, &is_fluid);
+
+  capacity_.assign(static_cast<std::size_t>(rows), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_unknown_[i]) continue;
+    int cap = 1;
+    for (auto g = walls.group_begin(i); g < walls.group_end(i); ++g) {
+      const auto q = walls.group_member(i, g);
+      cap += static_cast<int>(nl.end(q) - nl.begin(q));
+    }
+    capacity_[unknown_of_[i]] = cap;
+  }
+  csr_.reset(capacity_, rows, A_);
+  row_isolated_.assign(static_cast<std::size_t>(rows), 0);
+  b_.resize(rows);
+  x_.resize(rows);
+
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel
+  {
+#pragma omp single
+    slots_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<int>& slot = slots_[static_cast<std::size_t>(omp_get_thread_num())];
+    if (slot.size() < static_cast<std::size_t>(rows)) slot.resize(static_cast<std::size_t>(rows), -1);
+#pragma omp for schedule(dynamic, 64)
+    for (std::int64_t i = 0; i < ni; ++i) {
+      if (!is_unknown_[i]) continue;
+      const int r = unknown_of_[i];
+      int* cols = csr_.cols(r);
+      Real* vals = csr_.vals(r);
+      int len = 1;
+      Real diag = 0.0, rhs = 0.0;
+      // A wall particle and the dummy particles that copy its pressure share one
+      // unknown, so its equation is the volume-weighted sum of the equations of the
+      // whole group (a fluid particle's group is itself). Weighting every row by its
+      // volume V_i makes the pair terms V_i a_ij symmetric, so that the discrete fluxes
+      // balance and the whole velocity jump at a wall acts as a source, also the part
+      // that the kernel spreads onto the dummy layers.
+      for (auto g = walls.group_begin(i); g < walls.group_end(i); ++g) {
+        const auto q = walls.group_member(i, g);
+        const Real Vq = p.m[q] / rho_op[q];
+        for (auto e = nl.begin(q); e < nl.end(q); ++e) {
+          const auto j = nl.indices[e];
+          // Between two boundary particles there is no equation to satisfy: the wall
+          // pressure is the Neumann extension of the fluid's (dp/dn = 0), not a field
+          // of its own. Coupling walls to walls would let pressure diffuse along the
+          // wall layers to the dry wall above the free surface and leak the source.
+          if (!is_fluid[q] && !is_fluid[j]) continue;
+          const int col = column_[j];
+          if (col == r) continue;  // the same unknown on both sides: p_q - p_j = 0
+          // Eq. 13 with the sign turned so the diagonal is positive:
+          //   sum_j a_qj (p_q - p_j) = -div v*_q / dt,  a_qj = -laplacian_coefficient >= 0.
+          const Real a = -Vq * ops::laplacian_coefficient(pc.f[e], p.m[j], rho_op[q], rho_op[j]);
+          diag += a;
+          if (col < 0) continue;  // Dirichlet p = 0 on the free surface
+          int& at = slot[static_cast<std::size_t>(col)];
+          if (at < 0) {
+            at = len;
+            cols[len] = col;
+            vals[len] = -a;
+            ++len;
+          } else {
+            vals[at] -= a;
+          }
+        }
+        // Eq. 5, divergence-free source.
+        Real src = -div_[q] / dt;
+        if (s.source == SourceTerm::density_invariant && is_fluid[q]) {
+          // Shao & Lo (2003): div((1/rho) grad p) = (rho0 - rho*) / (rho0 dt^2), with the
+          // intermediate density rho* = rho^n (1 - dt div v*) from Eq. 1.
+          const Real rho_star = p.rho[q] * (1.0 - dt * div_[q]);
+          src = -(s.rho0 - rho_star) / (s.rho0 * dt * dt);
+        }
+        rhs += Vq * src;
+      }
+      for (int e = 1; e < len; ++e) slot[static_cast<std::size_t>(cols[e])] = -1;
+      row_isolated_[r] = !(diag > 0.0);
+      if (row_isolated_[r]) {  // nothing couples this unknown to the rest: p = 0
+        diag = 1.0;
+        len = 1;
+        rhs = 0.0;
+      }
+      cols[0] = r;
+      vals[0] = diag;
+      // The row stays in the order its columns were met: the slot map already merged
+      // the repeated ones, and the matrix-vector products, the Jacobi diagonal and
+      // hypre's IJ interface take any column order (sorting would cost time for nothing).
+      csr_.finish_row_unsorted(r, len);
+      b_[r] = rhs;
+      x_[r] = p.p[i];  // warm start from the last step's pressure
+    }
+  }
+  csr_.build(A_);
+  report.free_surface = static_cast<std::size_t>(surface);
+  closed_ = surface == 0;
+  fix_closed_domain(p, f, s);
+}
+
+template <int D>
+void PressureProjection<D>::fix_closed_domain(const Particles<D>& p, const StepFields<D>& f,
+                                              const SchemeSettingsOf<D>& s) {
+  // With a free surface the Dirichlet rows fix the pressure. Without one, every row of
+  // the assembled matrix sums to zero (its diagonal is the sum of its couplings), so
+  // the constants are its null space and the system is singular.
+  if (!closed_ || A_.rows() == 0) return;
+  const auto rows = A_.rows();
+  // The matrix is symmetric (volume-weighted rows, equal pair terms), so its range is
+  // orthogonal to the constants: the discrete source is projected onto it (a source
+  // with a net sum has no solution in a closed domain; pinning alone would put the
+  // whole mismatch at the pinned particle). Isolated rows (p = 0, nothing coupled) are
+  // outside the null space and keep their value.
+  Real sum = 0.0;
+  Eigen::Index count = 0;
+  for (Eigen::Index r = 0; r < rows; ++r)
+    if (!row_isolated_[r]) {
+      sum += b_[r];
+      ++count;
+    }
+  if (count == 0) return;
+  const Real mean = sum / static_cast<Real>(count);
+  for (Eigen::Index r = 0; r < rows; ++r)
+    if (!row_isolated_[r]) b_[r] -= mean;
+  if (s.closed_domain != ClosedDomain::pin) return;
+  // Pin: the fluid unknown of the smallest id becomes p = 0 (by id, not by index, which
+  // reorder_particles changes); its column is dropped from the other rows so that the
+  // matrix stays symmetric (CG needs it).
+  int pin = -1;
+  std::int64_t pin_id = std::numeric_limits<std::int64_t>::max();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (f.is_fluid[i] && is_unknown_[i] && !row_isolated_[unknown_of_[i]] && p.id[i] < pin_id) {
+      pin = unknown_of_[i];
+      pin_id = p.id[i];
+    }
+  if (pin < 0) return;
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    for (linalg::SparseMatrix::InnerIterator it(A_, r); it; ++it) {
+      if (r == pin)
+        it.valueRef() = it.col() == pin ? 1.0 : 0.0;
+      else if (it.col() == pin)
+        it.valueRef() = 0.0;
+    }
+  }
+  b_[pin] = 0.0;
+  x_[pin] = 0.0;
+}
+
+template <int D>
+void PressureProjection<D>::solve(std::size_t particles, const SchemeSettingsOf<D>& s, StepReport& report) {
+  // A kept AMG hierarchy stays valid in the particles' numbering, which changes only
+  // when they are renumbered; the unknowns' own numbering changes every step.
+  const linalg::RowSpace space{&row_place_, static_cast<int>(particles), numbering_};
+  const auto res = solver_.solve(A_, b_, x_, s.solver, keep_amg(s) ? &space : nullptr);
+  report.iterations = res.iterations;
+  report.setups = res.setups;
+  report.residual = res.residual;
+  report.converged = res.converged;
+  report.unknowns = static_cast<std::size_t>(A_.rows());
+}
+
+template <int D>
+void PressureProjection<D>::scatter(Particles<D>& p, const StepFields<D>& f, const WallModel<D>& walls,
+                                    const SchemeSettingsOf<D>& s, StepReport& report) {
+  const std::size_t n = p.size();
+  if (closed_) {
+    // Mean removal: the fluid-volume mean of the pressure is zero (the constant the
+    // pure Neumann problem leaves free). Pinning already fixed it at one particle.
+    if (s.closed_domain == ClosedDomain::mean) {
+      Real sv = 0.0, spv = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!f.is_fluid[i] || !is_unknown_[i]) continue;
+        const Real V = p.m[i] / f.rho_op[i];
+        sv += V;
+        spv += V * x_[unknown_of_[i]];
+      }
+      const Real mean = sv > 0.0 ? spv / sv : 0.0;
+      for (Eigen::Index r = 0; r < x_.size(); ++r)
+        if (!row_isolated_[r]) x_[r] -= mean;
+    }
+  }
+  Real pmin = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] == Kind::dummy) continue;
+    p.p[i] = is_unknown_[i] ? x_[unknown_of_[i]] : 0.0;
+    pmin = std::min(pmin, p.p[i]);
+  }
+  walls.scatter_pressure(p);
+  // Hu & Adams (2009), section 2.5: where negative pressure appears, the pressure
+  // gradient uses a background pressure equal to the magnitude of the most negative one.
+  report.p_background = s.background_pressure ? -pmin : 0.0;
+}
+
+template <int D>
+void PressureProjection<D>::correct(Real dt, Particles<D>& p, StepFields<D>& f, const NeighborList& nl,
+                                    const PairCache<D>& pc, const SchemeSettingsOf<D>& s, Real p_background) const {
+  const auto& is_fluid = f.is_fluid;
+  const auto& rho_op = f.rho_op;
+  auto& acc = f.acc;
+  ops::pressure_gradient<D>(pc, p.p, p_background, p.m, rho_op, nl, is_fluid, acc);
+  const auto n = static_cast<std::int64_t>(p.size());
+  if (s.surface_gradient_correction) {
+    // On a free-surface particle p_i = 0, so Eq. 10 is sum_j V_j p_j grad W_ij / rho:
+    // the gradient of p over a kernel that the surface cuts in half, which gives about
+    // half the true gradient and lets the surface layer fall through the fluid. There
+    // the sum is renormalised (Bonet & Lok 1999) with M = sum_j V_j (x_j - x_i) (x)
+    // grad_i W_ij, which makes it exact for a linear pressure; elsewhere Eq. 10 stands.
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (!is_fluid[i] || !p.free_surface[i]) continue;
+      Eigen::Matrix<Real, D, D> M = Eigen::Matrix<Real, D, D>::Zero();
+      Vec<D> g = Vec<D>::Zero();
+      for (auto q = nl.begin(i); q < nl.end(i); ++q) {
+        const auto j = nl.indices[q];
+        const Vec<D> rij = pc.r(static_cast<std::size_t>(i), j);
+        const Vec<D> gw = pc.grad(static_cast<std::size_t>(q), rij);
+        const Real Vj = p.m[j] / rho_op[j];
+        M.noalias() -= Vj * rij * gw.transpose();
+        g += (Vj * (p.p[j] - p.p[i])) * gw;
+      }
+      // A particle with too few neighbours (a splash) has no reliable M: keep Eq. 10.
+      const Real det = M.determinant();
+      if (!(det > s.surface_correction_min_det)) continue;
+      acc[i] = M.transpose().inverse() * g / rho_op[i];
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid[i]) p.v[i] = f.v_star[i] - dt * acc[i];  // Eq. 6, from v* (the printed v^n is a misprint)
+}
+
+template class PressureProjection<2>;
+template class PressureProjection<3>;
+
+}  // namespace isph

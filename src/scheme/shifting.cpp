@@ -1,0 +1,85 @@
+#include "isph/scheme/shifting.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <omp.h>
+
+namespace isph {
+
+template <int D>
+void ParticleShifting<D>::apply(Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
+                                const NeighborList& nl, const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel,
+                                std::vector<Vec<D>>& work) {
+  std::visit([&](const auto& k) { apply_with(k, dt, p, is_fluid, nl, s, work); }, kernel);
+}
+
+template <int D>
+template <class K>
+void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Particles<D>& p,
+                                     const std::vector<std::uint8_t>& is_fluid, const NeighborList& nl,
+                                     const SchemeSettingsOf<D>& s, std::vector<Vec<D>>& work) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  const Real h = s.h();
+  const Real inv_w_dx = 1.0 / kernel.W(s.dx);
+  const Real limit = 0.1 * s.dx;
+  const bool wrap = s.periodic.any();
+  const K k = kernel;
+  std::int64_t longest = 0;
+  for (std::int64_t i = 0; i < n; ++i) longest = std::max(longest, nl.end(i) - nl.begin(i));
+  // The concentration gradient at the positions after advection (Lind et al. 2012): the
+  // pair cache holds the start of the step, and taking the gradient there lets a particle
+  // that the step carried against a wall stay there (a long first step of the implicit
+  // viscous scheme then lost fluid through a wall).
+  // Displacements first, then applied: every particle sees the same configuration. Per
+  // particle, the separations, then their kernel terms in a branch-free loop the compiler
+  // vectorises, then the sum in neighbour order.
+#pragma omp parallel
+  {
+#pragma omp single
+    scratch_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<Real>& buf = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    if (buf.size() < static_cast<std::size_t>((D + 1) * longest)) buf.resize(static_cast<std::size_t>((D + 1) * longest));
+    Real* R = buf.data();
+    Real* C = buf.data() + D * longest;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      work[i] = Vec<D>::Zero();
+      if (!is_fluid[i] || p.free_surface[i]) continue;
+      const auto b = nl.begin(i);
+      const auto len = nl.end(i) - b;
+      const Vec<D> xi = p.x[i];
+      for (std::int64_t e = 0; e < len; ++e) {
+        const auto j = nl.indices[b + e];
+        const Vec<D> rij = wrap ? s.periodic.nearest(xi - p.x[j]) : Vec<D>(xi - p.x[j]);
+        for (int d = 0; d < D; ++d) R[D * e + d] = rij[d];
+        C[e] = p.m[j];
+      }
+      for (std::int64_t e = 0; e < len; ++e) {
+        Real r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += R[D * e + d] * R[D * e + d];
+        const Real r = std::sqrt(r2);
+        const KernelValue kv = k.eval_branchless(r);
+        const Real f = kv.w * inv_w_dx;
+        // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
+        const Real c = C[e] / s.rho0 * (1.0 + 0.2 * f * f * f * f) * kv.dw / r;
+        C[e] = r > 0.0 ? c : 0.0;
+      }
+      Vec<D> grad_c = Vec<D>::Zero();
+      for (std::int64_t e = 0; e < len; ++e)
+        for (int d = 0; d < D; ++d) grad_c[d] += C[e] * R[D * e + d];
+      Vec<D> dx = -(s.shifting_coefficient * h * p.v[i].norm() * dt) * grad_c;
+      const Real dl = dx.norm();
+      if (dl > limit) dx *= limit / dl;
+      work[i] = dx;
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (is_fluid[i]) p.x[i] = s.periodic.wrap(p.x[i] + work[i]);
+}
+
+template class ParticleShifting<2>;
+template class ParticleShifting<3>;
+
+}  // namespace isph
