@@ -727,6 +727,8 @@ std::string to_toml(const Parameters& params, const Schema& schema) {
   return out.str();
 }
 
+std::string toml_value(const ParamValue& value) { return toml_literal(value); }
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   // Two rows of the Levenshtein table are enough.
   std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);

@@ -12,7 +12,9 @@
 namespace isph {
 
 /// The schema of a case file: every setting, its default (the paper's value), range
-/// and documentation.
+/// and documentation, made from the settings' declarations (the case's own in
+/// src/case/case.cpp, the scheme's in src/case/scheme_settings_schema.cpp, each
+/// geometry's in src/case/geometries/).
 const io::Schema& case_schema();
 
 /// When to write frames and pictures.
@@ -28,12 +30,13 @@ struct OutputPlan {
 
 /// Everything needed to run a case.
 struct CaseSetup {
-  std::string name;
-  std::string geometry;
+  std::string name = "revolving-tank";
+  std::string geometry = "revolving-tank";  ///< one of geometries() (isph/case/geometry_registry.hpp)
   geometry::Scene scene;
   SchemeSettings scheme;
   Real end_time = 1.0;
-  int max_failed_solves = 5;
+  int max_failed_solves = 5;      ///< pressure solves in a row that may miss the tolerance
+  int dummy_layers = 4;           ///< layers of dummy particles the geometry puts outside each wall
   Real fixed_step = 0.0;          ///< > 0: every step takes this (checked against the stability limits)
   std::string fixed_step_origin;  ///< where it was set, for messages
   OutputPlan output;

@@ -162,7 +162,7 @@ Scene periodic_box(const PeriodicBoxSpec& spec);
 /// (plane Couette flow) or rests (Poiseuille flow, driven by a body force). The walls run
 /// across the periodic ends, so they have no end particles and no corners.
 struct PeriodicChannelSpec {
-  Real length = 0.001, height = 0.001;
+  Real length = 0.0005, height = 0.001;
   Real top_velocity = 0.0;
   Real rho0 = 1000.0;
   Real dx = 5e-5;

@@ -90,6 +90,9 @@ Parameters read_case_file(const std::filesystem::path& path, const Schema& schem
 /// schema order. read_case_text(to_toml(p)) gives back p.
 std::string to_toml(const Parameters& params, const Schema& schema);
 
+/// A value as a TOML literal, as to_toml writes it: "1.0", "4", "true", "\"word\"", "[0.0, -9.81]".
+std::string toml_value(const ParamValue& value);
+
 /// Levenshtein distance, used to suggest the nearest valid key.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 

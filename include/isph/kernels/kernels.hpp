@@ -7,6 +7,7 @@
 #include <string_view>
 #include <variant>
 
+#include "isph/core/name_table.hpp"
 #include "isph/core/types.hpp"
 
 namespace isph {
@@ -127,10 +128,15 @@ template <class K, int D>
 
 enum class KernelType { cubic_spline, wendland_c2 };
 
-inline KernelType kernel_from_name(std::string_view s) {
-  if (s == "wendland-c2") return KernelType::wendland_c2;
-  return KernelType::cubic_spline;
+/// The kernels' names in case files: the only place they are written.
+inline const NameTable<KernelType>& kernel_names() {
+  static const NameTable<KernelType> names{{KernelType::cubic_spline, "cubic-spline"},
+                                           {KernelType::wendland_c2, "wendland-c2"}};
+  return names;
 }
+
+/// std::logic_error for a name that is not in kernel_names().
+inline KernelType kernel_from_name(std::string_view s) { return kernel_names().parse(s); }
 
 template <int D>
 using AnyKernel = std::variant<CubicSpline<D>, WendlandC2<D>>;
