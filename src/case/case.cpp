@@ -1,9 +1,10 @@
 #include "isph/case/case.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include "isph/case/geometry_registry.hpp"
@@ -100,14 +101,14 @@ std::string GeometryBuild::where(const std::string& key) const {
 }
 
 void GeometryBuild::check_count(Real area, const char* what) const {
-  // A limit far above every built-in case that refuses, before anything is generated, a
-  // spacing whose particles (with the solver's and the output's arrays) memory cannot hold.
+  // A limit far above every built-in case: a mistyped spacing is refused before its
+  // particles (and the solver's and the output's arrays for them) exhaust the memory.
   const Real dx = setup.scheme.dx;
   const Real n = area / (dx * dx);
   if (n > 2e7) {
     std::ostringstream msg;
     msg << where("discretisation.spacing") << " = " << dx << " gives about " << n << " particles in the " << what
-        << ", more than the 20 million this machine can hold; use a larger spacing";
+        << ", more than the limit of 20 million; use a larger spacing";
     throw InputError(msg.str());
   }
 }

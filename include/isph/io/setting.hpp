@@ -61,6 +61,15 @@ Binding<Owner, T> member(Part Owner::*part, T Part::*m) {
   return {[part, m](const Owner& o) { return (o.*part).*m; }, [part, m](Owner& o, const T& v) { (o.*part).*m = v; }};
 }
 
+/// D for a Vec<D>, 0 for anything else.
+template <class T>
+constexpr int vector_dimension() {
+  if constexpr (requires { T::RowsAtCompileTime; }) {
+    if constexpr (std::is_same_v<T, Vec<T::RowsAtCompileTime>>) return T::RowsAtCompileTime;
+  }
+  return 0;
+}
+
 template <class Owner>
 class Settings {
  public:
@@ -70,7 +79,7 @@ class Settings {
     std::function<void(Owner&, const Parameters&)> set;   ///< the owner's member from the resolved case
   };
 
-  /// A number, an integer, a flag, a free string or a 2-vector.
+  /// A number, an integer, a flag, a free string or a vector (Vec<D>).
   template <class T>
   Settings& add(About about, Binding<Owner, T> bind) {
     Entry e;
@@ -92,19 +101,22 @@ class Settings {
       e.spec.type = ParamType::string;
       e.get = [g = bind.get](const Owner& o) { return ParamValue{g(o)}; };
       e.set = [s = bind.set, key](Owner& o, const Parameters& p) { s(o, p.string(key)); };
-    } else if constexpr (std::is_same_v<T, Vec2>) {
+    } else if constexpr (vector_dimension<T>() > 0) {
+      constexpr int D = vector_dimension<T>();
       e.spec.type = ParamType::real_vector;
-      e.spec.vector_size = 2;
+      e.spec.vector_size = static_cast<std::size_t>(D);
       e.get = [g = bind.get](const Owner& o) {
-        const Vec2 v = g(o);
-        return ParamValue{std::vector<double>{v.x(), v.y()}};
+        const T v = g(o);
+        return ParamValue{std::vector<double>(v.data(), v.data() + D)};
       };
       e.set = [s = bind.set, key](Owner& o, const Parameters& p) {
-        const std::vector<double>& v = p.reals(key);
-        s(o, Vec2(v[0], v[1]));
+        const std::vector<double>& v = p.reals(key);  // the schema has checked its length
+        T x;
+        for (int i = 0; i < D; ++i) x[i] = v[static_cast<std::size_t>(i)];
+        s(o, x);
       };
     } else {
-      static_assert(!sizeof(T), "a setting is a Real, an int, a bool, a std::string or a Vec2, or has a NameTable");
+      static_assert(!sizeof(T), "a setting is a Real, an int, a bool, a std::string or a Vec<D>, or has a NameTable");
     }
     entries_.push_back(std::move(e));
     return *this;
