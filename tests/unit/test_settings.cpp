@@ -100,8 +100,8 @@ TEST(Settings, SchemaTakesItsDefaultsFromTheOwnersMembers) {
 TEST(Settings, FillSetsEveryMemberFromTheResolvedCase) {
   io::Schema schema;
   owner_settings().declare(schema, Owner{});
-  const auto p = io::read_case_text("[box]\nwidth = 0.75\non = false\ncolour = \"red\"\ng = [1.0, 2.0]\naxis = [1.0, 0.0, 0.0]\n"
-                                    "label = \"lid\"\ncount = 7\n",
+  const auto p = io::read_case_text("[box]\nwidth = 0.75\non = false\ncolour = \"red\"\ng = [1.0, 2.0]\n"
+                                    "axis = [1.0, 0.0, 0.0]\nlabel = \"lid\"\ncount = 7\n",
                                     "t.toml", schema);
   Owner o;
   owner_settings().fill(o, p);
