@@ -4,4 +4,5 @@ target_sources(isph_io PRIVATE
   atomic_file.cpp
   checkpoint.cpp
   parameters.cpp
+  setting.cpp
   vtk.cpp)

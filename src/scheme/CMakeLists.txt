@@ -1,4 +1,10 @@
-# The time-stepping scheme (core).
+# The time-stepping scheme (core): the step's stages, each an object with its own data.
 target_sources(isph_core PRIVATE
+  forces.cpp
   implicit_viscosity.cpp
-  simulation.cpp)
+  neighbours.cpp
+  pressure.cpp
+  shifting.cpp
+  simulation.cpp
+  viscosity.cpp
+  walls.cpp)
