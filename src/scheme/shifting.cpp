@@ -39,7 +39,8 @@ void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Particles<D>& p,
 #pragma omp single
     scratch_.resize(static_cast<std::size_t>(omp_get_num_threads()));
     std::vector<Real>& buf = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    if (buf.size() < static_cast<std::size_t>((D + 1) * longest)) buf.resize(static_cast<std::size_t>((D + 1) * longest));
+    const auto need = static_cast<std::size_t>((D + 1) * longest);
+    if (buf.size() < need) buf.resize(need);
     Real* R = buf.data();
     Real* C = buf.data() + D * longest;
 #pragma omp for schedule(static)

@@ -79,7 +79,8 @@ TEST(ParticleFields, PermuteCarriesEveryFieldAndRemapsIndices) {
   const Particles<2> old = p;
   std::vector<std::int32_t> order = {4, 0, 8, 2, 6, 1, 3, 7, 5};
   std::vector<std::int32_t> new_of(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) new_of[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_of[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
   std::vector<std::uint8_t> done;
   permute_fields(p, order, done);
   p.remap_indices(new_of);

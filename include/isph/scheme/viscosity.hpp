@@ -46,7 +46,8 @@ template <int D>
                                          const Vec<D>& offset) {
   const Vec<D> dv = beta * (p.v[i] - p.v[j] - offset);
   const Real c = p.m[i] * s.mu * p.m[j] / (rho_op[i] * rho_op[j]);
-  if (s.viscous_operator == ViscousOperator::monaghan) return ops::monaghan_pair<D>(c, rij, g, 0.01 * s.h() * s.h(), dv);
+  if (s.viscous_operator == ViscousOperator::monaghan)
+    return ops::monaghan_pair<D>(c, rij, g, 0.01 * s.h() * s.h(), dv);
   return ops::morris_pair<D>(c, f, dv);
 }
 
