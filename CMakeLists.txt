@@ -28,6 +28,8 @@ set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_path(HYPRE_INCLUDE_DIR HYPRE_parcsr_ls.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+# zlib (Debian zlib1g-dev) for the CRC-32 of every checkpoint section (src/io/checkpoint.cpp).
+find_package(ZLIB REQUIRED)
 
 # Warnings on for everything we compile; third-party headers come in as SYSTEM.
 add_library(isph_warnings INTERFACE)
@@ -50,7 +52,7 @@ add_library(isph ${ISPH_SOURCES} ${ISPH_BUILTIN_CPP})
 add_library(isph::isph ALIAS isph)
 target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TOMLPP
-  PRIVATE PkgConfig::CAIRO GIF::GIF ${HYPRE_LIBRARY} MPI::MPI_CXX isph_warnings)
+  PRIVATE PkgConfig::CAIRO GIF::GIF ${HYPRE_LIBRARY} MPI::MPI_CXX ZLIB::ZLIB isph_warnings)
 target_include_directories(isph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 # Eigen's own OpenMP in the sparse solve costs more than it gains at the sizes of the
 # paper's case (measured: 3.4 s against 2.6 s for the same 1830 solves); the SPH stages

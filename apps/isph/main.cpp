@@ -1,8 +1,9 @@
 // isph: the command-line tool. Arguments -> case -> simulation -> output; no physics.
 //
 // Exit codes: 0 success, 1 unexpected internal error, 2 bad input (case file, --set,
-// arguments), 3 output cannot be written, 4 the run diverged or the pressure solve
-// kept failing (the last state is written), 5 a validation case missed its tolerance.
+// arguments, a damaged checkpoint), 3 output cannot be written (also: another run holds
+// the output folder's lock), 4 the run diverged or the pressure solve kept failing (the
+// last state is written), 5 a validation case missed its tolerance.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>

@@ -1,5 +1,10 @@
 #include "isph/io/checkpoint.hpp"
 
+#include <zlib.h>
+
+#include <array>
+#include <cinttypes>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -13,7 +18,16 @@ namespace isph::io {
 
 namespace {
 
+// The layout (format 5), every number in the machine's byte order as before:
+//   header: magic, u32 format version, f64 time, i64 step, i64 frame, u64 bytes of the
+//           resolved case, u64 particles, u64 Verlet positions; then the header's CRC-32
+//   then the sections, each its bytes followed by their CRC-32 (zlib's crc32, u32):
+//           the resolved case, the ids (i64), positions, velocities (2 f64 each),
+//           pressures (f64), the Verlet positions (2 f64 each, none without a list)
+// A damaged byte anywhere changes one section's CRC, and the reader names that section.
 constexpr char magic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', 'T'};
+constexpr std::size_t header_bytes = sizeof magic + sizeof(std::uint32_t) + sizeof(double) + 5 * sizeof(std::uint64_t);
+constexpr std::size_t crc_bytes = sizeof(std::uint32_t);
 
 template <class T>
 void put(std::string& out, const T& value) {
@@ -21,41 +35,72 @@ void put(std::string& out, const T& value) {
 }
 
 template <class T>
-bool get(const std::string& in, std::size_t& pos, T& value) {
-  if (pos + sizeof value > in.size()) return false;
+T get(const std::string& in, std::size_t& pos) {
+  T value{};
   std::memcpy(&value, in.data() + pos, sizeof value);
   pos += sizeof value;
-  return true;
+  return value;
 }
+
+std::uint32_t crc_of(const char* data, std::size_t size) {
+  // crc32_z takes a size_t length: one call for arrays of any size.
+  return static_cast<std::uint32_t>(
+      ::crc32_z(::crc32_z(0L, Z_NULL, 0), reinterpret_cast<const unsigned char*>(data), size));
+}
+
+/// Appends the CRC-32 of everything from `from` to the end of `out`.
+void seal(std::string& out, std::size_t from) { put(out, crc_of(out.data() + from, out.size() - from)); }
+
+std::string hex(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08" PRIx32, v);
+  return b;
+}
+
+struct Section {
+  const char* name;
+  std::size_t bytes;  ///< without its CRC
+};
 
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
-  if (c.id.size() != c.x.size() || c.v.size() != c.x.size() || c.p.size() != c.x.size())
+  const std::size_t n = c.x.size();
+  if (c.id.size() != n || c.v.size() != n || c.p.size() != n)
     throw std::invalid_argument("write_checkpoint: the particle arrays differ in length");
-  std::string out(magic, sizeof magic);
+  if (!c.x_verlet.empty() && c.x_verlet.size() != n)
+    throw std::invalid_argument("write_checkpoint: the Verlet positions differ in length from the particles");
+  std::string out;
+  out.reserve(header_bytes + c.resolved_case.size() + n * 48 + c.x_verlet.size() * 16 + 7 * crc_bytes);
+  out.append(magic, sizeof magic);
   put(out, Checkpoint::format_version);
   put(out, c.time);
   put(out, c.step);
   put(out, c.frame);
   put(out, static_cast<std::uint64_t>(c.resolved_case.size()));
-  out += c.resolved_case;
-  put(out, static_cast<std::uint64_t>(c.x.size()));
-  for (std::size_t i = 0; i < c.x.size(); ++i) {
-    put(out, c.id[i]);
-    put(out, c.x[i].x());
-    put(out, c.x[i].y());
-    put(out, c.v[i].x());
-    put(out, c.v[i].y());
-    put(out, c.p[i]);
-  }
-  if (!c.x_verlet.empty() && c.x_verlet.size() != c.x.size())
-    throw std::invalid_argument("write_checkpoint: the Verlet positions differ in length from the particles");
+  put(out, static_cast<std::uint64_t>(n));
   put(out, static_cast<std::uint64_t>(c.x_verlet.size()));
-  for (const auto& q : c.x_verlet) {
-    put(out, q.x());
-    put(out, q.y());
-  }
+  seal(out, 0);
+  std::size_t from = out.size();
+  out += c.resolved_case;
+  seal(out, from);
+  from = out.size();
+  for (const auto i : c.id) put(out, i);
+  seal(out, from);
+  auto put_vectors = [&](const std::vector<Vec2>& a) {
+    from = out.size();
+    for (const auto& q : a) {
+      put(out, q.x());
+      put(out, q.y());
+    }
+    seal(out, from);
+  };
+  put_vectors(c.x);
+  put_vectors(c.v);
+  from = out.size();
+  for (const auto q : c.p) put(out, q);
+  seal(out, from);
+  put_vectors(c.x_verlet);
   write_file_atomic(path, out);
 }
 
@@ -63,56 +108,101 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("cannot open checkpoint '" + path.string() + "'");
   const std::string in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  auto bad = [&](const std::string& why) { return InputError("checkpoint '" + path.string() + "': " + why); };
+  if (f.bad()) throw InputError("cannot read checkpoint '" + path.string() + "'");
+  auto bad = [&](const std::string& section, const std::string& why) {
+    return InputError("checkpoint '" + path.string() + "', section '" + section + "': " + why);
+  };
+  const auto sizes = [&](std::size_t need) {
+    return "the file has " + std::to_string(in.size()) + " bytes, " + std::to_string(need) + " expected";
+  };
+
+  // The whole file is verified before any of it is used.
+  if (in.empty()) throw bad("header", "the file is empty");
   if (in.size() < sizeof magic || std::memcmp(in.data(), magic, sizeof magic) != 0)
-    throw bad("not an isph checkpoint");
+    throw bad("header", "not an isph checkpoint (it does not start with ISPHCKPT)");
   std::size_t pos = sizeof magic;
-  std::uint32_t version = 0;
-  std::uint64_t n = 0;
-  Checkpoint c;
-  if (!get(in, pos, version)) throw bad("truncated header");
+  if (in.size() < pos + sizeof(std::uint32_t)) throw bad("header", "cut short before the format version");
+  const auto version = get<std::uint32_t>(in, pos);
   if (version != Checkpoint::format_version)
-    throw bad("format version " + std::to_string(version) + ", this isph reads version " +
-              std::to_string(Checkpoint::format_version));
-  std::uint64_t case_size = 0;
-  if (!get(in, pos, c.time) || !get(in, pos, c.step) || !get(in, pos, c.frame) || !get(in, pos, case_size) ||
-      case_size > in.size() - pos)
-    throw bad("truncated header");
-  c.resolved_case = in.substr(pos, case_size);
-  pos += case_size;
-  if (!get(in, pos, n)) throw bad("truncated header");
+    throw bad("header", "format version " + std::to_string(version) + ", this isph reads version " +
+                            std::to_string(Checkpoint::format_version) +
+                            (version < Checkpoint::format_version && version > 0
+                                 ? " (written by an older isph: run the case again from the start)"
+                                 : " (written by a newer isph, or the header is damaged)"));
+  if (in.size() < header_bytes + crc_bytes) throw bad("header", "cut short: " + sizes(header_bytes + crc_bytes));
+  {
+    std::size_t at = header_bytes;
+    const auto stored = get<std::uint32_t>(in, at);
+    const auto found = crc_of(in.data(), header_bytes);
+    if (stored != found)
+      throw bad("header", "damaged: CRC-32 expected " + hex(stored) + " (stored), found " + hex(found) +
+                              " over bytes 0 to " + std::to_string(header_bytes - 1));
+  }
+  Checkpoint c;
+  c.time = get<double>(in, pos);
+  c.step = get<std::int64_t>(in, pos);
+  c.frame = get<std::int64_t>(in, pos);
+  const auto case_size = get<std::uint64_t>(in, pos);
+  const auto n = get<std::uint64_t>(in, pos);
+  const auto nv = get<std::uint64_t>(in, pos);
+  pos += crc_bytes;
+  // The counts passed the header's CRC; bounded by the file's size all the same, so that
+  // the sums below cannot overflow.
+  if (case_size > in.size() || n > in.size() / 8 || nv > in.size() / 16)
+    throw bad("header", "counts larger than the file (" + std::to_string(case_size) + " bytes of case, " +
+                            std::to_string(n) + " particles, " + std::to_string(nv) + " Verlet positions); " +
+                            sizes(in.size()));
+  const std::array<Section, 6> sections{{{"resolved case", case_size},
+                                         {"ids", n * sizeof(std::int64_t)},
+                                         {"positions", n * 2 * sizeof(double)},
+                                         {"velocities", n * 2 * sizeof(double)},
+                                         {"pressures", n * sizeof(double)},
+                                         {"Verlet positions", nv * 2 * sizeof(double)}}};
+  std::size_t total = header_bytes + crc_bytes;
+  for (const auto& s : sections) total += s.bytes + crc_bytes;
+  std::array<std::size_t, sections.size()> start{};
+  for (std::size_t k = 0, at = pos; k < sections.size(); ++k) {
+    const auto& s = sections[k];
+    start[k] = at;
+    if (in.size() - at < s.bytes + crc_bytes)
+      throw bad(s.name, "cut short: the file ends at byte " + std::to_string(in.size()) +
+                            ", inside this section (bytes " + std::to_string(at) + " to " +
+                            std::to_string(at + s.bytes + crc_bytes - 1) + "); " + sizes(total));
+    std::size_t crc_at = at + s.bytes;
+    const auto stored = get<std::uint32_t>(in, crc_at);
+    const auto found = crc_of(in.data() + at, s.bytes);
+    if (stored != found)
+      throw bad(s.name, "damaged: CRC-32 expected " + hex(stored) + " (stored), found " + hex(found) +
+                            " over its " + std::to_string(s.bytes) + " bytes from byte " + std::to_string(at));
+    at = crc_at;
+  }
+  if (in.size() != total) throw bad("end", "bytes after the last section: " + sizes(total));
+
+  // Sound; now what it holds must fit the case.
   if (n != expected_particles)
-    throw bad("holds " + std::to_string(n) + " particles, the case has " + std::to_string(expected_particles));
-  if (in.size() - pos < n * (sizeof(std::int64_t) + 5 * sizeof(double)) + sizeof(std::uint64_t))
-    throw bad("truncated particle data");
+    throw bad("header", "holds " + std::to_string(n) + " particles, the case has " +
+                            std::to_string(expected_particles));
+  if (nv != 0 && nv != n)
+    throw bad("Verlet positions", std::to_string(nv) + " Verlet positions for " + std::to_string(n) + " particles");
+  c.resolved_case = in.substr(start[0], case_size);
+  pos = start[1];
   c.id.resize(n);
-  c.x.resize(n);
-  c.v.resize(n);
+  for (auto& i : c.id) i = get<std::int64_t>(in, pos);
+  auto get_vectors = [&](std::size_t k, std::vector<Vec2>& a, std::size_t count) {
+    pos = start[k];
+    a.resize(count);
+    for (auto& q : a) {
+      const auto qx = get<double>(in, pos);
+      const auto qy = get<double>(in, pos);
+      q = {qx, qy};
+    }
+  };
+  get_vectors(2, c.x, n);
+  get_vectors(3, c.v, n);
+  pos = start[4];
   c.p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double a = 0.0, b = 0.0, u = 0.0, w = 0.0, q = 0.0;
-    get(in, pos, c.id[i]);
-    get(in, pos, a);
-    get(in, pos, b);
-    get(in, pos, u);
-    get(in, pos, w);
-    get(in, pos, q);
-    c.x[i] = {a, b};
-    c.v[i] = {u, w};
-    c.p[i] = q;
-  }
-  std::uint64_t nv = 0;
-  get(in, pos, nv);
-  if ((nv != 0 && nv != n) || in.size() - pos != nv * 2 * sizeof(double))
-    throw bad("truncated or oversized Verlet positions (" + std::to_string(nv) + " for " + std::to_string(n) +
-              " particles)");
-  c.x_verlet.resize(nv);
-  for (auto& q : c.x_verlet) {
-    double a = 0.0, b = 0.0;
-    get(in, pos, a);
-    get(in, pos, b);
-    q = {a, b};
-  }
+  for (auto& q : c.p) q = get<double>(in, pos);
+  get_vectors(5, c.x_verlet, nv);
   return c;
 }
 

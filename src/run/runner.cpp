@@ -15,6 +15,7 @@
 #include "isph/io/atomic_file.hpp"
 #include "isph/io/checkpoint.hpp"
 #include "isph/io/picture.hpp"
+#include "isph/io/run_lock.hpp"
 #include "isph/io/vtk.hpp"
 
 namespace isph {
@@ -137,6 +138,9 @@ namespace {
 
 RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::Parameters& params,
                          const RunOptions& opt) {
+  // One run per output folder: locked before anything in it is read, made or removed.
+  io::RunLock folder_lock;
+  if (!opt.out_dir.empty()) folder_lock = io::RunLock(opt.out_dir);
   const auto t_start = Clock::now();
   Simulation<2> sim(std::move(particles), c.scene.bodies, c.scheme);
   const std::clock_t cpu_start = std::clock();

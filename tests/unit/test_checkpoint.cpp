@@ -1,14 +1,20 @@
 // Checkpoints (include/isph/io/checkpoint.hpp): the particles' ids travel with their state
 // in the run's order (a run renumbers its particles, Simulation::reorder_particles), and a
-// file of another size or an older format is refused with a message naming it.
+// file of another size or an older format is refused with a message naming it. Damage in
+// any section (a flipped bit, overwritten bytes, a cut, an empty file) is refused with the
+// section named; the same through the command-line tool: tests/cli_integrity.sh.
 #include "isph/io/checkpoint.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../support/temp_dir.hpp"
 #include "isph/core/error.hpp"
@@ -32,6 +38,45 @@ io::Checkpoint sample() {
   }
   c.resolved_case = "[case]\nname = \"x\"\n";
   return c;
+}
+
+void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+/// The message of the refusal to read `file`, or "" when it was read.
+std::string refusal(const std::filesystem::path& file) {
+  try {
+    io::read_checkpoint(file, 4);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct SectionPlace {
+  std::string name;
+  std::size_t begin, end;  ///< its bytes with their CRC-32
+};
+
+/// Where format 5 puts each section of `c` (the layout in src/io/checkpoint.cpp).
+std::vector<SectionPlace> layout(const io::Checkpoint& c) {
+  const std::size_t n = c.x.size();
+  const std::array<std::pair<const char*, std::size_t>, 7> sizes{{{"header", 60},
+                                                                  {"resolved case", c.resolved_case.size()},
+                                                                  {"ids", 8 * n},
+                                                                  {"positions", 16 * n},
+                                                                  {"velocities", 16 * n},
+                                                                  {"pressures", 8 * n},
+                                                                  {"Verlet positions", 16 * c.x_verlet.size()}}};
+  std::vector<SectionPlace> out;
+  std::size_t at = 0;
+  for (const auto& [name, bytes] : sizes) {
+    out.push_back({name, at, at + bytes + 4});
+    at += bytes + 4;
+  }
+  return out;
 }
 
 }  // namespace
@@ -108,4 +153,98 @@ TEST_F(Checkpoints, RefusesTheFormatWithoutIds) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST_F(Checkpoints, TheLayoutIsTheDocumentedOne) {
+  auto c = sample();
+  for (int k = 0; k < 4; ++k) c.x_verlet.emplace_back(0.5 * k, 0.25 * k);
+  const auto file = dir_ / "checkpoint.bin";
+  io::write_checkpoint(file, c);
+  EXPECT_EQ(test::read_all(file).size(), layout(c).back().end);
+}
+
+TEST_F(Checkpoints, AFlippedBitInAnySectionIsRefusedNamingIt) {
+  auto c = sample();
+  for (int k = 0; k < 4; ++k) c.x_verlet.emplace_back(0.5 * k, 0.25 * k);
+  const auto file = dir_ / "checkpoint.bin";
+  io::write_checkpoint(file, c);
+  const std::string good = test::read_all(file);
+  for (const auto& s : layout(c)) {
+    // In the section's data, in its middle and at its first byte, and in its CRC. The
+    // header's first 12 bytes (magic and version) have messages of their own: below.
+    const std::size_t first = s.name == "header" ? 12 : s.begin;
+    for (const std::size_t at : {first, (first + s.end - 4) / 2, s.end - 1}) {
+      for (const unsigned bit : {0U, 5U}) {
+        std::string bytes = good;
+        bytes[at] = static_cast<char>(static_cast<unsigned char>(bytes[at]) ^ (1U << bit));
+        write_bytes(file, bytes);
+        const std::string why = refusal(file);
+        EXPECT_NE(why.find("section '" + s.name + "': damaged: CRC-32 expected 0x"), std::string::npos)
+            << "bit " << bit << " of byte " << at << ": " << why;
+        EXPECT_NE(why.find(file.string()), std::string::npos) << why;
+      }
+    }
+  }
+}
+
+TEST_F(Checkpoints, OverwrittenBytesAreRefused) {
+  // 23 bytes in the middle of the file (as a stray write would), the length unchanged.
+  const auto c = sample();
+  const auto file = dir_ / "checkpoint.bin";
+  io::write_checkpoint(file, c);
+  std::string bytes = test::read_all(file);
+  const std::size_t mid = bytes.size() / 2;
+  bytes.replace(mid, 23, std::string(23, 'A'));
+  write_bytes(file, bytes);
+  std::string named;
+  for (const auto& s : layout(c))
+    if (s.begin <= mid && mid < s.end) named = s.name;
+  const std::string why = refusal(file);
+  EXPECT_NE(why.find("section '" + named + "': damaged"), std::string::npos) << why;
+}
+
+TEST_F(Checkpoints, ACutAnywhereIsRefusedNamingTheSection) {
+  auto c = sample();
+  for (int k = 0; k < 4; ++k) c.x_verlet.emplace_back(0.5 * k, 0.25 * k);
+  const auto file = dir_ / "checkpoint.bin";
+  io::write_checkpoint(file, c);
+  const std::string good = test::read_all(file);
+  for (const auto& s : layout(c)) {
+    for (const std::size_t keep : {s.begin + 1, s.end - 1}) {
+      if (keep < 12) continue;  // inside the magic and version: below
+      write_bytes(file, good.substr(0, keep));
+      const std::string why = refusal(file);
+      EXPECT_NE(why.find("section '" + s.name + "': cut short"), std::string::npos) << keep << " bytes: " << why;
+    }
+  }
+  write_bytes(file, good + "x");
+  EXPECT_NE(refusal(file).find("section 'end': bytes after the last section"), std::string::npos) << refusal(file);
+}
+
+TEST_F(Checkpoints, AnEmptyFileAForeignOneAndAnotherVersionAreRefused) {
+  const auto file = dir_ / "checkpoint.bin";
+  write_bytes(file, "");
+  EXPECT_NE(refusal(file).find("section 'header': the file is empty"), std::string::npos) << refusal(file);
+  write_bytes(file, "ISPHCK");
+  EXPECT_NE(refusal(file).find("section 'header': not an isph checkpoint"), std::string::npos) << refusal(file);
+  write_bytes(file, "ISPHCKPT\x05");
+  EXPECT_NE(refusal(file).find("section 'header': cut short"), std::string::npos) << refusal(file);
+  io::write_checkpoint(file, sample());
+  const std::string good = test::read_all(file);
+  std::string bytes = good;
+  bytes[0] = 'J';
+  write_bytes(file, bytes);
+  EXPECT_NE(refusal(file).find("not an isph checkpoint"), std::string::npos) << refusal(file);
+  // The format before the checksums (version 4) and a newer one: both versions named.
+  for (const std::uint32_t v : {4U, io::Checkpoint::format_version + 1}) {
+    bytes = good;
+    bytes.replace(8, sizeof v, reinterpret_cast<const char*>(&v), sizeof v);
+    write_bytes(file, bytes);
+    EXPECT_NE(refusal(file).find("section 'header': format version " + std::to_string(v) +
+                                 ", this isph reads version " + std::to_string(io::Checkpoint::format_version)),
+              std::string::npos)
+        << refusal(file);
+  }
+  write_bytes(file, good);
+  EXPECT_EQ(refusal(file), "");
 }

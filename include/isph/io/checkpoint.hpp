@@ -9,6 +9,9 @@
 // (discretisation.neighbour_skin), the positions it was last built at are stored as well:
 // the restarted run builds the same list from them, so its neighbours come in the same
 // order as in the run that never stopped.
+// Every section (the header, the resolved case, each array) carries its CRC-32 (zlib), and
+// a reader checks them all before it uses any of it: a damaged, cut or foreign file is
+// refused with the section named, never continued from.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -19,7 +22,7 @@
 namespace isph::io {
 
 struct Checkpoint {
-  static constexpr std::uint32_t format_version = 4;
+  static constexpr std::uint32_t format_version = 5;
   double time = 0.0;
   std::int64_t step = 0;
   std::int64_t frame = 0;  ///< number of the next frame file
@@ -33,8 +36,9 @@ struct Checkpoint {
 /// Writes atomically (temporary file, then rename). Throws isph::OutputError.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
 
-/// Reads and checks a checkpoint; `expected_particles` must match. Throws
-/// isph::InputError naming the file and what is wrong with it.
+/// Reads and checks a checkpoint: every section's CRC-32, its length, its format version,
+/// and `expected_particles`. Throws isph::InputError naming the file, the section and what
+/// is wrong with it (for a damaged section the CRC-32 stored and the one found).
 Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expected_particles);
 
 }  // namespace isph::io
