@@ -42,6 +42,12 @@ add_test(NAME cli.kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill.sh $<TA
   ${CMAKE_CURRENT_BINARY_DIR}/kill_work)
 set_tests_properties(cli.kill PROPERTIES LABELS cli TIMEOUT 120)
 
+# A damaged checkpoint is refused (exit 2) leaving the folder as it was; one run per output
+# folder (exit 3 for a second one); a killed run's folder is free again.
+add_test(NAME cli.integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_integrity.sh $<TARGET_FILE:isph_cli>
+  ${CMAKE_CURRENT_BINARY_DIR}/integrity_work)
+set_tests_properties(cli.integrity PROPERTIES LABELS cli TIMEOUT 120)
+
 # The paper's section 6 at coarse spacing: the seven runs of `isph reproduce` once (one
 # process, so the runs are shared by its tests) and the directions of the paper's figures.
 add_executable(isph_paper_tests paper/test_paper.cpp)

@@ -146,12 +146,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   const auto n = get<std::uint64_t>(in, pos);
   const auto nv = get<std::uint64_t>(in, pos);
   pos += crc_bytes;
-  // The counts passed the header's CRC; bounded by the file's size all the same, so that
-  // the sums below cannot overflow.
-  if (case_size > in.size() || n > in.size() / 8 || nv > in.size() / 16)
-    throw bad("header", "counts larger than the file (" + std::to_string(case_size) + " bytes of case, " +
-                            std::to_string(n) + " particles, " + std::to_string(nv) + " Verlet positions); " +
-                            sizes(in.size()));
+  // The counts passed the header's CRC; bounded all the same, so that the section sizes
+  // and their sum below cannot overflow.
+  constexpr std::uint64_t limit = std::uint64_t{1} << 56U;
+  if (case_size > limit || n > limit || nv > limit)
+    throw bad("header", "counts beyond any file (" + std::to_string(case_size) + " bytes of case, " +
+                            std::to_string(n) + " particles, " + std::to_string(nv) + " Verlet positions)");
   const std::array<Section, 6> sections{{{"resolved case", case_size},
                                          {"ids", n * sizeof(std::int64_t)},
                                          {"positions", n * 2 * sizeof(double)},

@@ -205,6 +205,7 @@ TEST_F(Checkpoints, OverwrittenBytesAreRefused) {
 
 TEST_F(Checkpoints, ACutAnywhereIsRefusedNamingTheSection) {
   auto c = sample();
+  c.resolved_case += std::string(1000, '#');  // a cut file far shorter than the case the header announces
   for (int k = 0; k < 4; ++k) c.x_verlet.emplace_back(0.5 * k, 0.25 * k);
   const auto file = dir_ / "checkpoint.bin";
   io::write_checkpoint(file, c);
