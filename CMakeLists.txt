@@ -29,6 +29,8 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(HYPRE REQUIRED)
+# zlib (Debian zlib1g-dev) for the CRC-32 of every checkpoint section (src/io/checkpoint.cpp).
+find_package(ZLIB REQUIRED)
 
 # Warnings on for everything we compile; third-party headers come in as SYSTEM.
 add_library(isph_warnings INTERFACE)

@@ -67,7 +67,7 @@ isph_add_library(geometry)
 target_link_libraries(isph_geometry PUBLIC isph_core)
 
 isph_add_library(io)
-target_link_libraries(isph_io PUBLIC isph_core isph_geometry PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(isph_io PUBLIC isph_core isph_geometry PRIVATE PkgConfig::TOMLPP ZLIB::ZLIB)
 # The built-in cases: each cases/NAME/case.toml is compiled into the library so that
 # `isph show NAME` prints exactly the file that ships in the repository. (The rule sits
 # here because a generated source must be made in the folder that creates its target.)

@@ -4,5 +4,6 @@ target_sources(isph_io PRIVATE
   atomic_file.cpp
   checkpoint.cpp
   parameters.cpp
+  run_lock.cpp
   setting.cpp
   vtk.cpp)
