@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Cost per step of `isph bench dam-break-bench` against the particle count.
 
-  tools/scaling.py run  --isph build/isph --csv docs/scaling.csv --particles 10000 100000 --steps 10 \
+  tools/scaling.py run  --isph build/isph --csv docs/results/scaling/scaling.csv --particles 10000 100000 --steps 10 \
                         --config jacobi amg
-  tools/scaling.py plot --csv docs/scaling.csv --png docs/scaling.png
+  tools/scaling.py plot --csv docs/results/scaling/scaling.csv --png docs/results/scaling/scaling.png
 
 `run` appends one row per (particle count, solver configuration) to the CSV, parsed from
 the bench's report; `plot` draws the cost per step and the solver iterations per step
