@@ -205,6 +205,7 @@ MomentMetrics measure_moment(const TankShape& tank, const FluidState& s, bool cl
   }
   Real extent = 0.0;
   for (std::size_t i = 0; i < n; ++i) extent = std::max(extent, height_above_lower_arc(tank, s.x_tank[i], s.lab_angle));
+  m.fluid_extent = extent;
   m.p_max_zone = classify(tank, m.p_max_tank, s.lab_angle, extent);
   m.centroid_tank = centroid(s.x_tank);
   Real sb = 0.0, sr = 0.0;

@@ -359,6 +359,51 @@ std::string tips_per_alpha(const RunRecord& r) {
   return out;
 }
 
+/// Where the notes' explanations are written out, with what was found at dx = 1 mm.
+const std::string see_docs = "(docs/reproduction.md, \"Statements that do not hold\")";
+
+/// The paper's Reynolds number rho0 omega R D / mu (R the barrel's radius, D the tank's depth).
+Real reynolds(const Result& res, Real omega) {
+  return res.density * omega * res.tank.barrel_radius * res.tank.tank_depth / res.viscosity;
+}
+
+/// Mean barrel-tip measure over alpha = pi/4 ... pi, where the tank stands above the barrel's centre.
+Real mean_tip_above(const RunRecord& r) {
+  Real sum = 0;
+  int n = 0;
+  for (int k = 1; k <= moments_per_turn / 2; ++k) {
+    const MomentMetrics* m = r.at(k);
+    if (m && m->tip_points) {
+      sum += m->barrel_tip;
+      ++n;
+    }
+  }
+  return n ? sum / n : 0.0;
+}
+
+/// The centrifugal bow of a surface at rest in the turning frame, omega^2 S^2 / (8 g), over
+/// the span S of the surface fitted at pi/2 in the run without the centrifugal force.
+Real centrifugal_bow(const Result& res, Real omega) {
+  const MomentMetrics* m = res.run("rotating-" + fmt(omega, 1) + "-no-centrifugal").at(2);
+  const Real span = m && m->surface.valid ? m->surface.u_max - m->surface.u_min : 0.0;
+  return omega * omega * span * span / (8.0 * res.gravity);
+}
+
+/// Why the 0.5 rad/s surface may miss "almost horizontal": the fit's points at the moment
+/// of the largest |tilt|, and the free-surface particles near the barrel then.
+std::string flat_surface_note(const RunRecord& r) {
+  const MomentMetrics* worst = nullptr;
+  for (const auto& m : r.moments)
+    if (m.surface.valid && (!worst || std::abs(m.surface.tilt) > std::abs(worst->surface.tilt))) worst = &m;
+  std::string out =
+      "The fit takes the free-surface particles more than 2 dx from the walls; fluid that the stationary barrel drags "
+      "up along itself can enter it";
+  if (worst)
+    out += " (at alpha = " + deg(worst->alpha) + " deg, the largest |tilt|: " + std::to_string(worst->surface.points) +
+           " points in the fit, " + std::to_string(worst->tip_points) + " free-surface particles within 3 dx of the barrel)";
+  return out + ". " + see_docs;
+}
+
 std::vector<Statement> statements(const Result& res) {
   std::vector<Statement> out;
   const Real dx = res.dx;
@@ -375,13 +420,7 @@ std::vector<Statement> statements(const Result& res) {
   out.push_back({"Figs. 5, 6", "At 0.5 rad/s the free surface stays almost a horizontal line.",
                  "largest |tilt| over the eight alpha " + deg(sa.max_tilt) + " deg (limit 5 deg), largest |bow| " +
                      mm(sa.max_bow) + " (limit 2 mm)",
-                 sa.max_tilt <= 5.0 * pi / 180.0 && sa.max_bow <= 0.002,
-                 "The fit takes the free-surface particles more than 2 dx from the walls, and a film on the barrel "
-                 "enters it. Measured at dx = 1 mm (`isph run` to alpha = 5pi/4 at 0.5 rad/s, where the tilt and bow "
-                 "are largest): the stationary barrel drags 32 fluid particles up along itself, within 2.4 mm of it "
-                 "and up to 25 mm above the surface; 4 of them lie just beyond the 2 dx cut-off and are 4 of the fit's "
-                 "102 points. Without them the fit gives a tilt of 1.4 deg and a bow of 2.1 mm (6.1 deg and 7.5 mm "
-                 "with them): the surface itself is level within the tilt limit, the bow just over its 2 mm."});
+                 sa.max_tilt <= 5.0 * pi / 180.0 && sa.max_bow <= 0.002, flat_surface_note(a)});
   out.push_back({"Figs. 5, 6", "At 2.5 rad/s the free surface curves (pushed by the tank, sheared by the barrel).",
                  "mean over the eight alpha of |tilt| " + deg(sc.mean_tilt) + " deg against " + deg(sa.mean_tilt) +
                      " deg at 0.5, of |curvature| " + fmt(sc.mean_curv, 2) + " 1/m against " + fmt(sa.mean_curv, 2) +
@@ -394,19 +433,16 @@ std::vector<Statement> statements(const Result& res) {
                  "eight alpha: " + mm(sc.mean_tip) + " at 2.5 against " + mm(sa.mean_tip) + " at 0.5; per alpha (pi/4 "
                  "... 2pi) at 2.5: " + tips_per_alpha(c) + "; at 0.5: " + tips_per_alpha(a),
                  sc.mean_tip > 0.0 && sc.mean_tip > sa.mean_tip,
-                 "The mean mixes two kinds of moment. With the tank above the barrel's centre (alpha from pi/4 to pi) "
-                 "the free surface ends on the barrel and the measure is the tip the paper means. From 5pi/4 to 7pi/4 "
-                 "the tank hangs below the centre and the barrel is its floor: the free-surface particles within 3 dx "
-                 "of it are where the fluid leaves the barrel beside a side wall, far below the fitted surface, and "
-                 "they pull the mean down; compare the moments one by one."});
+                 "The mean mixes the moments with the tank above the barrel's centre (alpha = pi/4 ... pi, where the "
+                 "measure is the tip the paper means) with those below it, where the barrel is the tank's floor; over "
+                 "pi/4 ... pi alone: " + mm(mean_tip_above(c)) + " at 2.5 against " + mm(mean_tip_above(a)) +
+                     " at 0.5. " + see_docs});
   out.push_back({"Figs. 5, 6", "At 2.5 rad/s a clearance appears between the fluid and a wall.",
                  "largest distance from a submerged wall sample to the fluid: " + mm(sc.max_gap) + " (" + sc.gap_where +
                      ") at 2.5 against " + mm(sa.max_gap) + " at 0.5; a clearance = more than 2 dx = " + mm(2 * dx),
                  sc.max_gap > 2.0 * dx && sc.max_gap > sa.max_gap,
-                 "The measure looks only at wall below the fitted free surface. There the fluid stays on the walls: "
-                 "the pressure solve keeps the fluid incompressible and the wall safeguard and shifting keep particles "
-                 "at their spacing from the walls. A clearance above the free surface (fluid lifted off a wall it "
-                 "leaves) is not counted by it; see the pictures."});
+                 "The measure counts only wall below the fitted free surface; a clearance above it (fluid lifted off "
+                 "a wall it leaves) is not counted: see the pictures. " + see_docs});
   {
     std::string m;
     bool holds = true;
@@ -435,9 +471,10 @@ std::vector<Statement> statements(const Result& res) {
                    "At 3pi/2 the particles at the bottom (sheared by the barrel) are slow, those near the right side wall "
                    "faster, the more so at higher omega.",
                    m, holds,
-                   "The right third is faster than the bottom zone at every speed, but the ratio does not grow: at "
-                   "Re = 3 to 16 the flow is close to Stokes flow, whose velocity field scales with omega as a whole, "
-                   "so the pattern (and the ratio) hardly changes with omega."});
+                   "At Re = rho0 omega R D / mu = " + fmt(reynolds(res, a.run.omega), 1) + " to " +
+                       fmt(reynolds(res, c.run.omega), 1) +
+                       " (R the barrel's radius, D the tank's depth) the flow is close to Stokes flow, whose velocity "
+                       "field scales with omega as a whole, so the ratio need not grow. " + see_docs});
   }
   const Real s05 = res.centrifugal_shift(0.5, 2), s25 = res.centrifugal_shift(2.5, 2);
   out.push_back({"Fig. 9", "At the top (alpha = pi/2) the centrifugal force visibly changes the particles at 2.5 rad/s.",
@@ -445,9 +482,9 @@ std::vector<Statement> statements(const Result& res) {
                      " dx (visible = at least half a spacing)",
                  s25 >= 0.5 * dx,
                  "For fluid at rest in the turning frame the free surface follows g y - omega^2 r^2/2 = const, which "
-                 "bows it across the 0.05 m wide tank by omega^2 L^2/(8 g) = " + mm(6.25 * 0.0025 / (8 * 9.81)) +
-                 " at 2.5 rad/s; the centrifugal acceleration omega^2 r is under 5 % of g at the top. A visible change "
-                 "needs more than that; the measured shift is of this size."});
+                 "bows it across the fitted surface's span S by omega^2 S^2/(8 g) = " + mm(centrifugal_bow(res, 2.5)) +
+                     " at 2.5 rad/s; at the barrel omega^2 R is " +
+                     fmt(100.0 * 2.5 * 2.5 * res.tank.barrel_radius / res.gravity, 1) + " % of g. " + see_docs});
   out.push_back({"Fig. 9", "... and negligibly at 0.5 rad/s.",
                  "centroid shift at pi/2: " + mm(s05) + " = " + fmt(s05 / dx, 2) + " dx (negligible = below half a spacing)",
                  s05 < 0.5 * dx, ""});
@@ -469,10 +506,13 @@ std::vector<Statement> statements(const Result& res) {
     for (const RunRecord* r : runs)
       wider = wider && need(r->at(6)).p_max - need(r->at(6)).p_min > need(r->at(2)).p_max - need(r->at(2)).p_min;
     out.push_back({"Figs. 10, 11", "The pressure range widens with omega.", m, widen, ""});
+    const Real rho_g = res.density * res.gravity;
+    const Real h2 = need(a.at(2)).fluid_extent, h6 = need(a.at(6)).fluid_extent;
     out.push_back({"Figs. 10, 11", "The pressure range is wider at 3pi/2 than at pi/2.", m, wider,
-                   "The range is mostly hydrostatic. Half filled, the fluid stands sqrt((Rb^2 + R^2)/2) - Rb = 29 mm deep "
-                   "on the tank bottom at pi/2 (rho g h = 360 Pa) but 21 mm on the barrel at 3pi/2 (260 Pa, plus the "
-                   "arc's sag); the dynamic pressure at these speeds does not make up the difference."});
+                   "The range is mostly hydrostatic: at 0.5 rad/s the fluid reaches " + mm(h2) +
+                       " above the lower arc at pi/2 (rho0 g h = " + fmt(rho_g * h2, 0) + " Pa) and " + mm(h6) +
+                       " at 3pi/2 (" + fmt(rho_g * h6, 0) + " Pa); the dynamic pressure does not make up the "
+                       "difference. " + see_docs});
   }
   {
     const auto& z = need(a.at(2)).p_max_zone;
@@ -489,15 +529,19 @@ std::vector<Statement> statements(const Result& res) {
   {
     const auto& z = need(c.at(6)).p_max_zone;
     const auto& z0 = need(a.at(6)).p_max_zone;
+    const Real sag = res.tank.barrel_radius * (1.0 - std::cos(0.5 * res.tank.opening_angle));
     out.push_back({"Figs. 10, 11", "At 3pi/2 and 2.5 rad/s the largest pressure is in the lower right corner.",
                    "across = " + fmt(z.across, 2) + ", height = " + fmt(z.height, 2) + ": " + z.zone +
                        " (at 0.5: across = " + fmt(z0.across, 2) + ")",
                    z.zone == "lower right corner",
-                   "The place moves toward the right wall as omega grows (across " + fmt(z0.across, 2) + " -> " +
-                       fmt(z.across, 2) + "), but not into the corner: the hydrostatic head at the barrel arc's middle, lower than its "
-                       "ends by R (1 - cos 0.5) = 12 mm (150 Pa), outweighs the pressure the pushing wall builds "
-                       "in a layer a few particles thick; at a coarse spacing that layer is poorly resolved, so "
-                       "compare at dx = 1 mm."});
+                   std::string(z.across > z0.across ? "The place moves toward the right wall as omega grows"
+                                                    : "The place does not move toward the right wall") +
+                       " (across " + fmt(z0.across, 2) + " -> " + fmt(z.across, 2) +
+                       "), and not into the corner: the barrel arc's middle lies lower than its ends "
+                       "by R (1 - cos(opening/2)) = " + mm(sag) + " (rho0 g times it: " +
+                       fmt(res.density * res.gravity * sag, 0) +
+                       " Pa), against the pressure the pushing wall builds in a layer a few particles thick, which a "
+                       "coarse spacing resolves poorly. " + see_docs});
   }
   for (auto& st : out)
     if (st.holds) st.note.clear();
@@ -736,7 +780,8 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
         << ", \"p_range\": " << jnum(m.p_max - m.p_min) << ", \"p_max_smoothed\": " << jnum(m.p_max_smoothed)
         << ", \"p_max_place\": {\"x_tank\": " << jnum(m.p_max_tank.x()) << ", \"y_tank\": " << jnum(m.p_max_tank.y())
         << ", \"across\": " << jnum(m.p_max_zone.across) << ", \"height\": " << jnum(m.p_max_zone.height)
-        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
+        << ", \"zone\": " << jstr(m.p_max_zone.zone) << "}, \"fluid_extent\": " << jnum(m.fluid_extent)
+        << ", \"centroid_tank\": [" << jnum(m.centroid_tank.x()) << ", "
         << jnum(m.centroid_tank.y()) << "], \"mean_speed_bottom\": " << jnum(m.mean_speed_bottom)
         << ", \"mean_speed_right\": " << jnum(m.mean_speed_right) << ", \"wall_gaps\": [";
       for (std::size_t g = 0; g < m.gaps.size(); ++g)
@@ -842,8 +887,16 @@ void write_outputs(const Options& opt, const Result& res, const std::vector<RunO
   }
   md << "\nCentroid shift: " << methods().at("centrifugal_shift")
      << " For scale: at rest in the turning frame the free surface would follow g y - omega^2 r^2 / 2 = const; across "
-        "the tank's width L = 0.05 m that bows it by about omega^2 L^2 / (8 g) = "
-     << mm(0.25 * 0.0025 / (8 * 9.81)) << " at 0.5 rad/s and " << mm(6.25 * 0.0025 / (8 * 9.81)) << " at 2.5 rad/s.\n\n";
+        "the span S of the surface fitted at pi/2 without the centrifugal force that bows it by omega^2 S^2 / (8 g)";
+  {
+    std::string sep = " = ";
+    for (const Real w : {0.5, 2.5})
+      if (res.has("rotating-" + fmt(w, 1) + "-no-centrifugal")) {
+        md << sep << mm(centrifugal_bow(res, w)) << " at " << fmt(w, 1) << " rad/s";
+        sep = " and ";
+      }
+  }
+  md << ".\n\n";
   md << "## Figs. 10, 11: pressure at alpha = pi/2 and 3pi/2\n\n![pi/2](figures/fig10-pressure-alpha-pi2.png)\n\n"
         "![3pi/2](figures/fig11-pressure-alpha-3pi2.png)\n\n";
   md << "| omega | alpha | p_min [Pa] | p_max [Pa] | range [Pa] | largest smoothed [Pa] | across | height | place |\n"
@@ -949,6 +1002,11 @@ Result reproduce(const Options& opt) {
     tank.tank_depth = params.real("revolving_tank.tank_depth");
     tank.opening_angle = params.real("revolving_tank.opening_angle");
     tank.start_angle = params.real("revolving_tank.start_angle");
+    res.tank = tank;
+    res.density = params.real("fluid.density");
+    const auto& g = params.reals("fluid.gravity");
+    res.gravity = std::sqrt(g[0] * g[0] + g[1] * g[1]);
+    res.viscosity = params.real("fluid.viscosity");
   }
   res.dx = res.runs.front().dx;
   if (runs.size() == paper_runs().size() && opt.turns >= 1.0) res.statements = statements(res);

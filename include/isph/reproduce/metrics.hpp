@@ -104,6 +104,7 @@ struct MomentMetrics {
   Vec2 p_max_tank = Vec2::Zero();   ///< where the smoothed pressure is largest (tank frame)
   Real p_max_smoothed = 0;          ///< that smoothed value [Pa]
   ZonePosition p_max_zone;
+  Real fluid_extent = 0;            ///< the fluid's largest distance from the lower arc [m]
   Vec2 centroid_tank = Vec2::Zero();
   Real mean_speed_bottom = 0, mean_speed_right = 0;  ///< lab speed in the "bottom" zone and in the right third
   std::vector<WallGap> gaps;

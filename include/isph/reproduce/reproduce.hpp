@@ -80,7 +80,9 @@ struct Statement {
   std::string claim;    ///< the paper's statement (spec README, "What the paper shows")
   std::string measure;  ///< what is compared, with the numbers
   bool holds = false;
-  std::string note;     ///< when it does not hold: the likely cause
+  /// When it does not hold: the likely cause, with the estimates that support it
+  /// computed from this reproduction's runs and case (docs/reproduction.md explains).
+  std::string note;
 };
 
 struct Result {
@@ -88,6 +90,10 @@ struct Result {
   std::vector<Statement> statements;  ///< empty unless all seven runs were done
   double total_seconds = 0;
   Real dx = 0;
+  /// The case the runs share, for the notes' estimates: the tank, rho0 [kg/m^3],
+  /// |g| [m/s^2] and mu [Pa s].
+  TankShape tank;
+  Real density = 0, gravity = 0, viscosity = 0;
   int concurrent_runs = 1;  ///< runs done side by side
   int threads_per_run = 1;  ///< OpenMP threads of each
   [[nodiscard]] bool has(const std::string& name) const;
