@@ -187,8 +187,7 @@ struct SteppedTank {
 // groups of Simulation::solve_pressure). solve_pressure also solves: here the solve is
 // held to one BiCGSTAB + Jacobi iteration (with the residual checks, four or five
 // products with the matrix), so the time is mostly the assembly's; the counter
-// assembly_share is the assembly stage's part of the wall time of solve_pressure
-// (measured 0.71-0.78).
+// assembly_share is the assembly stage's part of the wall time of solve_pressure.
 void PressureAssembly(benchmark::State& state) {
   SteppedTank t(state.range(0), 1);
   t.sim.solve_pressure(dt);  // the storage allocated and touched, as in a time loop

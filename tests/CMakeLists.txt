@@ -48,12 +48,12 @@ add_executable(isph_paper_tests paper/test_paper.cpp)
 target_link_libraries(isph_paper_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)
 target_compile_definitions(isph_paper_tests PRIVATE ISPH_PAPER_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_coarse")
 add_test(NAME paper.coarse COMMAND isph_paper_tests)
-# The longest test (about 3 minutes on 2 cores): a high COST makes ctest start it first, so
+# The longest test of the suite: a high COST makes ctest start it first, so
 # that a fresh build's run (which has no timings of earlier runs) does the rest beside it.
 set_tests_properties(paper.coarse PROPERTIES LABELS paper TIMEOUT 900 COST 10000)
 
 # Validation: every isph validate case at its test resolution against its reference
-# (label `validation`; the whole label stays under 10 minutes on 2 cores).
+# (label `validation`; its timings are in docs/validation.md).
 file(GLOB ISPH_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation_suite/*.cpp)
 add_executable(isph_validation_tests ${ISPH_VALIDATION_TESTS})
 target_link_libraries(isph_validation_tests PRIVATE isph::isph GTest::gtest_main isph_warnings)

@@ -200,20 +200,18 @@ class HypreSolver {
 // One V-cycle per application (tolerance 0, one iteration). HMIS coarsening with
 // extended+i interpolation truncated to 4 entries per row (hypre 2.26's defaults, set
 // here so that another version gives the same preconditioner), and aggressive coarsening
-// on the first level: the SPH rows hold ~21 entries, and with standard coarsening the
-// coarse operators grew to 29-36 entries per row (operator complexity 1.48), so the
-// set-up cost more than the iterations it saved. Measured on the tank of the
-// micro-benchmarks at 100k particles, one thread: CG + AMG from zero to 1e-3 took 200 ms
-// of CPU (4 iterations) with standard coarsening, 121 ms (7 iterations, operator
-// complexity 1.07) with one aggressive level, 132 ms with two. Forward Gauss-Seidel on
+// on the first level: with standard coarsening the coarse operators of the SPH rows grow
+// denser than the fine one, so the set-up costs more than the iterations it saves; one
+// aggressive level keeps the operator complexity near 1 (the comparison of standard, one
+// and two aggressive levels is in docs/performance.md, "Multigrid"). Forward Gauss-Seidel on
 // the way down and backward on the way up make the cycle a symmetric operator, as CG
 // needs; Gaussian elimination on the coarsest level. hypre's plain (hybrid) Gauss-Seidel,
 // types 3 and 4, divides by the diagonal of the matrix it relaxes on; the l1 variants
 // (13 and 14) by norms stored at the set-up, the same on one process, but with a kept
 // hierarchy (AmgSolver) those belong to the old matrix, and where a row's diagonal has
-// changed since (an isolated row has diagonal 1, about 1e4 times the others) the sweep
-// need not converge nor the cycle stay positive definite: with them CG stopped after 1-6
-// iterations with residuals of 0.005-0.5 in 13 of 60 steps of the coarse dam break.
+// changed since (an isolated row has diagonal 1, orders of magnitude above the others)
+// the sweep need not converge nor the cycle stay positive definite: with them CG broke
+// off early in the coarse dam break (docs/numerics.md, "Multigrid").
 void configure_amg(HYPRE_Solver amg) {
   check(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "BoomerAMGSetPrintLevel");
   check(HYPRE_BoomerAMGSetMaxIter(amg, 1), "BoomerAMGSetMaxIter");

@@ -46,10 +46,9 @@ inline Real inverse_diagonal(const SparseMatrix& A, Eigen::Index i) {
 }
 
 /// A barrier of the enclosing parallel region, skipped in a team of one thread. libgomp
-/// makes a futex system call at every barrier even in a team of one (measured 1.25 us
-/// per barrier on the CI machine's virtual CPUs, against 0.2 us for the loop it ends;
-/// the paper's case passes about 140 of them per step), so the loops are `nowait` and
-/// the barriers explicit.
+/// makes a futex system call at every barrier even in a team of one, which costs more
+/// than a short loop it ends (docs/performance.md), so the loops are `nowait` and the
+/// barriers explicit.
 inline void team_barrier() {
   if (omp_get_num_threads() > 1) {
 #pragma omp barrier

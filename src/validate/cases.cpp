@@ -140,10 +140,10 @@ CaseResult hydrostatic(const CaseOptions& o) {
     // the largest over the last 0.1 s rather than at one instant.
     if (sim.time() >= end - 0.1 - 1e-9) speed = std::max(speed, m);
     // The pressure level of the projection breathes: the whole column's pressure swings
-    // by a few per cent of rho g H within tens of milliseconds (at dx = 2.5 mm the L2
-    // error below went between 0.7 % and 2.4 % in the last 0.2 s), so one instant is a
-    // sample of that swing. The measure is the RMS over the steps of the last 0.1 s of
-    // the L2 error of each step; the value at t = 2 s alone is a note.
+    // by a few per cent of rho g H within tens of milliseconds (docs/validation.md,
+    // "hydrostatic"), so one instant is a sample of that swing. The measure is the RMS
+    // over the steps of the last 0.1 s of the L2 error of each step; the value at t = 2 s
+    // alone is a note.
     if (sim.time() >= end - 0.1 - 1e-9) {
       const Real l2_step = pressure_error(P).first;
       window_l2_sq += l2_step * l2_step;
@@ -831,8 +831,9 @@ CaseResult cavity(const CaseOptions& o) {
   // are the run's own (`--set cavity.reynolds=...` is the setting issue #3 asks for).
   const auto params = load_case("cavity", o.overrides);
   const Real L = params.real("cavity.size"), U = params.real("cavity.lid_speed");
-  // The test spacing is the standard one: at L/30 the u error (5.6 % of U, the lid's
-  // boundary layer under-resolved) stood too close to the test tolerance.
+  // The test spacing is the standard one: at L/30 the lid's boundary layer is
+  // under-resolved and the u error stood too close to the test tolerance
+  // (docs/validation.md, "cavity").
   const Real dx = spacing(o, L / 40.0, L / 40.0, L / 60.0);
   const auto ru = read_reference_csv(reference_dir() / "ghia1982_re100_u.csv");
   const auto rv = read_reference_csv(reference_dir() / "ghia1982_re100_v.csv");
@@ -1093,9 +1094,9 @@ CaseResult channel(const CaseOptions& o, const std::string& name) {
   res.measures.push_back({std::string("velocity profiles at t = 0.2, 0.5, 1, 4 L^2/(pi^2 nu): largest L2 error / ") +
                               (couette ? "wall speed" : "steady centreline speed"),
                           100.0 * worst, tol(o, 1.0, couette ? 2.5 : 5.0), "%"});
-  // The error is first order in dx (the wall: measured 3.84, 1.83, 0.90 % at L/20, L/40,
-  // L/80 for Poiseuille; 1.65, 0.39 % at L/20, L/80 for Couette), so the test spacing
-  // L/20 has its own tolerance; the paper's wall treatment misses it (about 10 %).
+  // The error is first order in dx (the wall), so the test spacing L/20 has its own
+  // tolerance; the paper's wall treatment misses it (docs/validation.md, "poiseuille
+  // and couette").
   res.convergence_error = worst;
   return res;
 }

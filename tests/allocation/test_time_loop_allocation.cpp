@@ -9,8 +9,8 @@
 //   and has no capacity to keep, so the pressure system's right-hand side, its solution and
 //   the matrix's row index are allocated anew whenever the number of unknowns changes
 //   (nearly every step: the free surface moves), three a step; the implicit viscous system,
-//   whose rows are the fluid particles, keeps its size. The tests hold the count to that
-//   (measured: 42 to 57 in 20 steps). hypre allocates its matrix, its
+//   whose rows are the fluid particles, keeps its size. The tests hold the count to that.
+//   hypre allocates its matrix, its
 //   vectors and the Krylov solver at every solve; the multigrid test counts operator new
 //   only.
 #include <gtest/gtest.h>

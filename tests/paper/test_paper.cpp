@@ -90,14 +90,12 @@ TEST_F(PaperCoarse, TheCentrifugalShiftIsLargerAtHigherSpeed) {
   EXPECT_GT(mean_shift(2.5), mean_shift(0.5));
 }
 
-// The corner peak of the pressure at 3pi/2 and 2.5 rad/s takes the paper's spacing:
-// measured, the largest smoothed pressure sits across = 0.55 (0.5 rad/s) and 0.55
-// (2.5 rad/s) at dx = 2.5 mm, 0.51 and 0.51 at 2 mm; at 1.5 mm the corner peak and the
-// hydrostatic one at the bottom are close in height, and which one is larger changes with
-// round-off (a different particle order or summation order of the same step gave the
-// 2.5 rad/s maximum across = 0.99, then 0.39 left of the 0.5 rad/s one at 0.48); at the
-// paper's 1 mm it is 0.46-0.60 and 0.99-1.00 (the lower right corner) in every run so
-// far. So these two runs are at 1 mm, and only to 0.8 of a turn (past alpha = 3pi/2).
+// The corner peak of the pressure at 3pi/2 and 2.5 rad/s takes the paper's spacing: at
+// 2.5 and 2 mm the largest smoothed pressure stays in the middle of the bottom at both
+// speeds; at 1.5 mm the corner peak and the hydrostatic one at the bottom are close in
+// height, and which one is larger changes with round-off; at the paper's 1 mm the
+// 2.5 rad/s maximum is in the lower right corner (docs/reproduction.md). So these two
+// runs are at 1 mm, and only to 0.8 of a turn (past alpha = 3pi/2).
 // The test asks what the paper says, that the place moves toward the lower right
 // corner, not that it reaches it.
 TEST(PaperAtItsSpacing, AtThreeHalvesPiTheLargestPressureMovesTowardTheLowerRightCorner) {

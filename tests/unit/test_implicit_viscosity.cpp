@@ -217,20 +217,19 @@ TEST(ImplicitViscosity, ShearModeDecaysByTheBackwardEulerFactor) {
                 "from the rate error %+.3f %%), max |v_y| %.1e U, shape %.1e U\n",
                 times, X, g, G, 100.0 * (g / G - 1.0), 100.0 * predicted, vy / s.U, shape / s.U);
     // The factor is the exact backward-Euler one to the operator's own accuracy: within
-    // |rate error| (the large-dt limit of the bound above; measured +0.04 %, +0.17 %,
-    // +0.25 % for a rate error of -0.36 %). And it is the discrete backward-Euler factor
-    // 1/(1 + lambda_h dt) within 0.1 %: the boundary frame, which moves at the
-    // continuous factor, pulls the fluid next to it (measured 0.004 %, 0.04 %, 0.08 %).
+    // |rate error| (the large-dt limit of the bound above; the test prints both). And it
+    // is the discrete backward-Euler factor 1/(1 + lambda_h dt) within 0.1 %: the
+    // boundary frame, which moves at the continuous factor, pulls the fluid next to it.
     EXPECT_LT(std::abs(g / G - 1.0), std::abs(rate_error));
     EXPECT_NEAR(g / G - 1.0, predicted, 1e-3);
     EXPECT_LT(vy, 1e-8 * s.U);
-    EXPECT_LT(shape, 2e-3 * s.U);  // measured at most 5.1e-4 U
+    EXPECT_LT(shape, 2e-3 * s.U);
   }
 }
 
 // For small dt the implicit and explicit steps differ by dt L (v* - v^n) = O(dt^2):
-// halving dt divides the difference by 4 (measured 3.999 and 4.000). Its constant,
-// about 34 dt^2 (nu k^2)^2 U, comes from the fluid next to the boundary frame, whose
+// halving dt divides the difference by 4. Its constant, large against the smooth
+// mode's (nu k^2 dt)^2 U, comes from the fluid next to the boundary frame, whose
 // velocity jumps by dt nu k^2 U in the step: L of that jump is of order
 // (1/(k h)^2) nu k^2 times it, much more than on the smooth mode.
 TEST(ImplicitViscosity, SmallStepAgreesWithTheExplicitStepToSecondOrder) {

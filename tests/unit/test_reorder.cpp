@@ -162,10 +162,9 @@ TEST(Reorder, RestoreOrderUndoesAReorder) {
 // particle (by id) the same to round-off. The renumbering changes the order of the
 // neighbour sums, so the two differ in the last bits. The pressure solve stops at the
 // first iteration below its tolerance, and round-off can move that iteration by one:
-// at the case's 1e-3 the two runs then differ by about the tolerance (measured: p 3.3e-4
-// of its scale after 8 steps; 1e-6: 9.2e-7; 1e-9: 5.7e-10). Solved to 1e-11 the
-// difference is round-off (measured 5.5e-12 in p, 5.3e-13 in v, 9.8e-15 in x), and
-// 1e-9 of each field's scale is the bound.
+// at the case's 1e-3 the two runs then differ by about the tolerance (and so at any
+// tolerance). Solved to 1e-11 the difference is round-off, and 1e-9 of each field's
+// scale is the bound.
 TEST(Reorder, EveryStepAgreesWithNeverById) {
   auto run = [](int interval) {
     auto c = coarse("dam-break-bench", "0.04", interval);

@@ -212,9 +212,8 @@ TEST(Hydrostatic, FirstProjectionGivesHydrostaticBottomPressure) {
 // The tank at rest for 1 s (glycerol, dx = 2 mm): the bottom pressure stays within
 // 3 % of rho g H and at the end every fluid particle is slower than 1 % of sqrt(g H).
 // During the second the fastest particle is one of the free surface moving down, at
-// about the speed g dt that gravity gives it in one step (measured: 11.5 mm/s at
-// t = 0.95 s, g dt = 10.6 mm/s, against 7.0 mm/s for 1 % of sqrt(g H)): the correction
-// does not quite take back the step's gravity at p = 0. A spurious flow that grew from
+// about the speed g dt that gravity gives it in one step, above 1 % of sqrt(g H): the
+// correction does not quite take back the step's gravity at p = 0. A spurious flow that grew from
 // step to step would exceed that; so no particle may at any step be faster than one
 // and a half steps of free fall.
 TEST(Hydrostatic, StaysAtRestForOneSecond) {

@@ -92,9 +92,9 @@ TEST_P(ClosedBox, FirstProjectionIsHydrostatic) {
 }
 
 // 0.5 s at rest: the solver converges at every step, every particle stays slower than
-// 1 % of sqrt(g L), and the pressure stays hydrostatic within 5 % of rho g L (RMS).
-// (Measured with "mean": 0.84 % and 3.5 %. The open tank at rest at this spacing reaches
-// 0.57 %; the closed top wall, where the fluid is at its lowest pressure, adds to it.)
+// 1 % of sqrt(g L), and the pressure stays hydrostatic within 5 % of rho g L (RMS); the
+// closed top wall, where the fluid is at its lowest pressure, adds to the error of an
+// open tank at rest (docs/numerics.md, "Closed domains").
 TEST_P(ClosedBox, StaysAtRest) {
   Simulation<2> sim(closed_box(), {Body{"box", {}, {}}}, glycerol(GetParam()));
   Real vmax = 0;

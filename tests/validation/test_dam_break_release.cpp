@@ -35,14 +35,13 @@ std::array<Real, 3> first_step(int n, const std::vector<std::string>& extra = {}
 
 }  // namespace
 
-// Measured (pressure tolerance 1e-6): at a/20 the face's a_x is 8.8 % off in L2 (4.8 %
-// fast on average: the pressure of the first row inside the Dirichlet particles stands
-// about 0.13 dx of slope too high, and the renormalised gradient of the surface layer
-// reads it), the top's a_y 4.7 %, the interior 0.075 g RMS; at a/40 0.105, 0.056 and
-// 0.050 g. The interior converges (the toe's logarithmic singularity makes it slow, order
-// about 0.55); the face does not (10.8 % at a/50, 11.4 % at a/80). Without the surface
-// gradient correction the face gets half its acceleration (error 0.45), which is what
-// the face tolerance is there to catch.
+// The reference is the exact t = 0+ potential flow (validate::released_column); the
+// errors at each spacing, and why the free face does not converge (the pressure of the
+// first row inside the Dirichlet particles stands a fraction of a spacing of slope too
+// high, and the renormalised gradient of the surface layer reads it), are in
+// docs/numerics.md, "The first step from rest". The interior converges, slowly (the toe's
+// logarithmic singularity). Without the surface gradient correction the face gets about
+// half its acceleration, which is what the face tolerance is there to catch.
 TEST(DamBreakRelease, FirstStepMatchesPotentialFlow) {
   const auto c = first_step(20), f = first_step(40);
   EXPECT_LT(c[0], 0.15);

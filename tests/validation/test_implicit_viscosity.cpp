@@ -135,10 +135,10 @@ TEST(ImplicitViscosityCase, AFailedViscousSolveStopsTheRunLikeAFailedPressureSol
 }
 
 // The paper's case at its own spacing (1 mm) with the implicit step: its first steps are
-// long (about 1e-3 s against the explicit 2.7e-4 s), and the tank's walls sweep a third of a
-// spacing in one of them. Measured: with particle shifting's gradient taken on the
-// configuration at the start of the step instead of after the position update, fluid
-// particle 3434 left through the barrel at step 2. The first 0.05 s must keep every fluid
+// long (several times the explicit viscous limit 0.125 h^2/nu), and the tank's walls sweep
+// a good part of a spacing in one of them. With particle shifting's gradient taken on the
+// configuration at the start of the step instead of after the position update, a fluid
+// particle left through the barrel at step 2 (CHANGELOG.md, second round). The first 0.05 s must keep every fluid
 // particle inside the tank (run_case checks it every step and throws if one leaves).
 TEST(ImplicitViscosityCase, ThePapersSpacingKeepsItsParticlesThroughTheFirstLongSteps) {
   const auto params = load_case("revolving-tank", {"time.viscous_scheme=implicit", "output.pictures=false"});

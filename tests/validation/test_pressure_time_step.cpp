@@ -4,10 +4,9 @@
 // mm), so p = rho g H = 4.9 kPa and c_p = sqrt(p / rho) = 2.2 m/s, while Eq. 14 alone gives
 // the step 0.25 sqrt(h / g) = 4.55 ms = 3.1 h / c_p, past the 1.66 h / c_p at which a lone
 // particle moved off its neighbours' lattice oscillates with growing amplitude (0.92 h / c_p
-// for the stiffest lattice wave; docs/numerics.md). Measured
-// without the limit: the bottom row is thrown about at step 2 (0.30 m/s), and at step 3 a
-// particle has left the tank through the bottom-left corner, at (-0.0013, -0.041) m (the
-// 300k dam-break-bench run lost one there too, at (-0.0017, -0.038) m).
+// for the stiffest lattice wave). Without the limit the bottom row is thrown about within
+// the first steps and a particle leaves the tank through the bottom-left corner, as the
+// 300k dam-break-bench run did (docs/numerics.md, "The pressure limit on the time step").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -83,8 +82,8 @@ Record run_column(const std::string& pressure_factor, int steps) {
 }  // namespace
 
 // With the limit (the case's 0.5 h / sqrt(g L), L = 199 dx the extent of the particles:
-// 0.735 ms) the column stays at rest for 30 steps (22 ms): measured max speed 0.0060 m/s,
-// the bottom pressure 4.83 kPa against rho g (H - dx/2) = 4.89 kPa.
+// 0.735 ms) the column stays at rest for 30 steps (22 ms), and the bottom pressure is
+// rho g (H - dx/2).
 TEST(PressureTimeStep, DeepColumnAtFineSpacingStaysAtRest) {
   EXPECT_DOUBLE_EQ(build_case(column("")).scheme.pressure_factor, 0.5);
   const auto r = run_column("", 30);

@@ -2,8 +2,8 @@
 // How the large arrays of a step grow. The pair arrays, the neighbour lists and the
 // pressure matrix are resized every step to sizes that creep up by a few entries at a
 // time; std::vector then doubles its storage, so after the second step up to half of the
-// largest arrays of a run was never used (measured: the pair cache of 6.05M pairs at
-// 300k particles held storage for 12.1M). resize_discarding grows by one eighth instead.
+// largest arrays of a run is never used (docs/performance.md, "Fourth round").
+// resize_discarding grows by one eighth instead.
 #include <cstddef>
 #include <vector>
 

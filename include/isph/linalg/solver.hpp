@@ -62,9 +62,8 @@ class AmgSolver;
 class BicgstabJacobi {
  public:
   /// Matrices with fewer rows are solved on one thread (the fork and the barriers of a
-  /// parallel region cost more than they save there). The paper's case at dx = 1 mm has
-  /// about 1950 rows: on 2 threads its solve took 1.85 s over the 0.5 s bench with this
-  /// limit at 1024 (1.81-1.91 s at 256), 2.09-2.36 s at 2048, where it ran on one thread.
+  /// parallel region cost more than they save there). The paper's case at dx = 1 mm lies
+  /// above this limit, where two threads gain (docs/performance.md, "Fourth round").
   static constexpr Eigen::Index parallel_min_rows = 1024;
   SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const SolverSettings& s);
 
@@ -125,7 +124,7 @@ SolveResult solve(const SparseMatrix& A, const Vector& b, Vector& x, const Solve
 /// The slots are the matrix's own storage: reset() sizes it for every row's capacity,
 /// build() closes the rows up in place, so a matrix assembled every step takes one copy
 /// of its entries, not two (a separate scratch array and the compacted copy of it were
-/// 12 bytes an entry each: 160 MB at 300k particles).
+/// 12 bytes an entry each).
 class CsrBuilder {
  public:
   /// Makes A a rows x ncols matrix (rows = capacity.size()) with room for capacity[i]

@@ -40,7 +40,7 @@ struct PairCache {
   /// grad_i W_ij of pair k, whose separation is rij = r(i, j): (dW/dr) r_ij / r, and
   /// f = r dW/dr / (r^2 + eta^2), so grad_i W_ij = f (r^2 + eta^2) / r^2 r_ij (zero for
   /// coincident particles). Recomputing the factor costs a division where a gradient is
-  /// used; keeping it would cost 8 bytes a pair, a quarter of a step's memory.
+  /// used; keeping it would cost 8 bytes a pair.
   [[nodiscard]] Vec<D> grad(std::size_t k, const Vec<D>& rij) const {
     const Real r2 = rij.squaredNorm();
     return r2 > 0.0 ? Vec<D>((f[k] * (r2 + eta2) / r2) * rij) : Vec<D>(Vec<D>::Zero());

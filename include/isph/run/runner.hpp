@@ -54,7 +54,7 @@ struct RunSummary {
 /// container, too many failed solves) after writing the last state as a frame.
 RunSummary run_case(const CaseSetup& setup, const io::Parameters& params, const RunOptions& options);
 /// The same for a setup whose particles the caller has no more use for: they are moved
-/// into the run instead of copied (about 120 bytes a particle that would otherwise stay
+/// into the run instead of copied (a copy of every per-particle array would otherwise stay
 /// allocated beside the run's own), and setup.scene.particles is left empty; the rest of
 /// the setup is unchanged.
 RunSummary run_case(CaseSetup&& setup, const io::Parameters& params, const RunOptions& options);

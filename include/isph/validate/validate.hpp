@@ -14,9 +14,9 @@
 
 namespace isph::validate {
 
-/// The resolutions a case knows: `test` for the ctest label `validation` (the whole
-/// label under 10 minutes on 2 cores), `standard` for a plain `isph validate`, `fine`
-/// for --fine, the resolution the tolerances are meant for.
+/// The resolutions a case knows: `test` for the ctest label `validation` (coarse enough
+/// for the test suite; its timings are in docs/validation.md), `standard` for a plain
+/// `isph validate`, `fine` for --fine, the resolution the tolerances are meant for.
 enum class Resolution { test = 0, standard = 1, fine = 2 };
 const char* to_string(Resolution r);
 
