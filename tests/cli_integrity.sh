@@ -9,7 +9,7 @@
 #    once naming the holder's pid, and the first run's output is complete and the same as
 #    that of the run alone;
 # 3. a run killed with kill -9 leaves its folder free: a restart and a new run take it.
-# The checkpoint layout read here (offsets of the header's counts) is format 5's, in
+# The checkpoint layout read here (offsets of the header's counts) is format 6's, in
 # src/io/checkpoint.cpp.
 set -u
 isph=$1
@@ -30,12 +30,13 @@ case_bytes=$(u64 "$good/checkpoint.bin" 36)
 n=$(u64 "$good/checkpoint.bin" 44)
 nv=$(u64 "$good/checkpoint.bin" 52)
 [ "$nv" = "$n" ] || fail "the case has no Verlet list ($nv positions for $n particles)"
-names=("header" "resolved case" "ids" "positions" "velocities" "pressures" "Verlet positions")
-sizes=(60 "$case_bytes" $((8 * n)) $((16 * n)) $((16 * n)) $((8 * n)) $((16 * nv)))
+# The state sections are the particles' fields with the state role, named by the field.
+names=("header" "resolved case" "x" "v" "p" "id" "Verlet positions")
+sizes=(60 "$case_bytes" $((16 * n)) $((16 * n)) $((8 * n)) $((8 * n)) $((16 * nv)))
 begin=()
 at=0
 for s in "${sizes[@]}"; do begin+=("$at"); at=$((at + s + 4)); done
-[ "$at" = "$(stat -c %s "$good/checkpoint.bin")" ] || fail "checkpoint.bin is not laid out as format 5"
+[ "$at" = "$(stat -c %s "$good/checkpoint.bin")" ] || fail "checkpoint.bin is not laid out as format 6"
 
 flip() {  # OFFSET BIT FILE
   local b
@@ -79,7 +80,7 @@ middle=$((at / 2))
 for k in "${!names[@]}"; do [ "${begin[$k]}" -le "$middle" ] && in_middle=${names[$k]}; done
 refused "23 bytes overwritten in the middle" "section '$in_middle': damaged" overwrite "$middle"
 refused "an empty checkpoint" "section 'header': the file is empty" empty
-refused "format version 4" "section 'header': format version 4, this isph reads version 5" old_version
+refused "format version 4" "section 'header': format version 4, this isph reads version 6" old_version
 refused "its magic damaged" "section 'header': not an isph checkpoint" flip 0 1
 # The undamaged copy continues (to its end time, which it has reached).
 cp -a "$good" "$work/intact"

@@ -2,7 +2,6 @@
 
 #include <zlib.h>
 
-#include <array>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +9,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "isph/core/error.hpp"
 #include "isph/io/atomic_file.hpp"
@@ -18,13 +18,16 @@ namespace isph::io {
 
 namespace {
 
-// The layout (format 5), every number in the machine's byte order as before:
+// The layout (format 6), every number in the machine's byte order as before:
 //   header: magic, u32 format version, f64 time, i64 step, i64 frame, u64 bytes of the
 //           resolved case, u64 particles, u64 Verlet positions; then the header's CRC-32
 //   then the sections, each its bytes followed by their CRC-32 (zlib's crc32, u32):
-//           the resolved case, the ids (i64), positions, velocities (2 f64 each),
-//           pressures (f64), the Verlet positions (2 f64 each, none without a list)
+//           the resolved case; the state fields in the order of their registry, each
+//           named by its field (for Particles: x and v, 2 f64 each, p, f64, id, i64);
+//           the Verlet positions (2 f64 each, none without a list)
 // A damaged byte anywhere changes one section's CRC, and the reader names that section.
+// Format 5 had the same sections with the ids first; a change to the state fields of the
+// registry changes the layout, and format_version with it.
 constexpr char magic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', 'T'};
 constexpr std::size_t header_bytes = sizeof magic + sizeof(std::uint32_t) + sizeof(double) + 5 * sizeof(std::uint64_t);
 constexpr std::size_t crc_bytes = sizeof(std::uint32_t);
@@ -65,13 +68,19 @@ struct Section {
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
-  const std::size_t n = c.x.size();
-  if (c.id.size() != n || c.v.size() != n || c.p.size() != n)
-    throw std::invalid_argument("write_checkpoint: the particle arrays differ in length");
+  const std::size_t n =
+      c.state.empty() || c.state.front().value_bytes == 0 ? 0 : c.state.front().bytes.size() / c.state.front().value_bytes;
+  std::size_t state_bytes = 0;
+  for (const auto& s : c.state) {
+    if (s.value_bytes == 0 || s.bytes.size() != n * s.value_bytes)
+      throw std::invalid_argument("write_checkpoint: the particle arrays differ in length ('" + s.name + "')");
+    state_bytes += s.bytes.size();
+  }
   if (!c.x_verlet.empty() && c.x_verlet.size() != n)
     throw std::invalid_argument("write_checkpoint: the Verlet positions differ in length from the particles");
   std::string out;
-  out.reserve(header_bytes + c.resolved_case.size() + n * 48 + c.x_verlet.size() * 16 + 7 * crc_bytes);
+  out.reserve(header_bytes + c.resolved_case.size() + state_bytes + c.x_verlet.size() * 16 +
+              (c.state.size() + 3) * crc_bytes);
   out.append(magic, sizeof magic);
   put(out, Checkpoint::format_version);
   put(out, c.time);
@@ -84,27 +93,22 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   std::size_t from = out.size();
   out += c.resolved_case;
   seal(out, from);
-  from = out.size();
-  for (const auto i : c.id) put(out, i);
-  seal(out, from);
-  auto put_vectors = [&](const std::vector<Vec2>& a) {
+  for (const auto& s : c.state) {
     from = out.size();
-    for (const auto& q : a) {
-      put(out, q.x());
-      put(out, q.y());
-    }
+    out += s.bytes;
     seal(out, from);
-  };
-  put_vectors(c.x);
-  put_vectors(c.v);
+  }
   from = out.size();
-  for (const auto q : c.p) put(out, q);
+  for (const auto& q : c.x_verlet) {
+    put(out, q.x());
+    put(out, q.y());
+  }
   seal(out, from);
-  put_vectors(c.x_verlet);
   write_file_atomic(path, out);
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expected_particles) {
+Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expected_particles,
+                           const std::vector<StateSection>& layout) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("cannot open checkpoint '" + path.string() + "'");
   const std::string in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -152,15 +156,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   if (case_size > limit || n > limit || nv > limit)
     throw bad("header", "counts beyond any file (" + std::to_string(case_size) + " bytes of case, " +
                             std::to_string(n) + " particles, " + std::to_string(nv) + " Verlet positions)");
-  const std::array<Section, 6> sections{{{"resolved case", case_size},
-                                         {"ids", n * sizeof(std::int64_t)},
-                                         {"positions", n * 2 * sizeof(double)},
-                                         {"velocities", n * 2 * sizeof(double)},
-                                         {"pressures", n * sizeof(double)},
-                                         {"Verlet positions", nv * 2 * sizeof(double)}}};
+  // The resolved case, the state fields of `layout`, the Verlet positions.
+  std::vector<Section> sections{{"resolved case", case_size}};
+  for (const auto& s : layout) sections.push_back({s.name.c_str(), n * s.value_bytes});
+  sections.push_back({"Verlet positions", nv * 2 * sizeof(double)});
   std::size_t total = header_bytes + crc_bytes;
   for (const auto& s : sections) total += s.bytes + crc_bytes;
-  std::array<std::size_t, sections.size()> start{};
+  std::vector<std::size_t> start(sections.size());
   for (std::size_t k = 0, at = pos; k < sections.size(); ++k) {
     const auto& s = sections[k];
     start[k] = at;
@@ -185,24 +187,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::size_t expect
   if (nv != 0 && nv != n)
     throw bad("Verlet positions", std::to_string(nv) + " Verlet positions for " + std::to_string(n) + " particles");
   c.resolved_case = in.substr(start[0], case_size);
-  pos = start[1];
-  c.id.resize(n);
-  for (auto& i : c.id) i = get<std::int64_t>(in, pos);
-  auto get_vectors = [&](std::size_t k, std::vector<Vec2>& a, std::size_t count) {
-    pos = start[k];
-    a.resize(count);
-    for (auto& q : a) {
-      const auto qx = get<double>(in, pos);
-      const auto qy = get<double>(in, pos);
-      q = {qx, qy};
-    }
-  };
-  get_vectors(2, c.x, n);
-  get_vectors(3, c.v, n);
-  pos = start[4];
-  c.p.resize(n);
-  for (auto& q : c.p) q = get<double>(in, pos);
-  get_vectors(5, c.x_verlet, nv);
+  for (std::size_t k = 0; k < layout.size(); ++k)
+    c.state.push_back({layout[k].name, layout[k].value_bytes, in.substr(start[k + 1], sections[k + 1].bytes)});
+  pos = start.back();
+  c.x_verlet.resize(nv);
+  for (auto& q : c.x_verlet) {
+    const auto qx = get<double>(in, pos);
+    const auto qy = get<double>(in, pos);
+    q = {qx, qy};
+  }
   return c;
 }
 

@@ -53,29 +53,20 @@ void write_frame(const std::filesystem::path& file, const Particles<2>& p) {
   const std::size_t n = p.size();
   const auto by_id = p.by_id();
   std::vector<std::array<double, 3>> pts(n);
-  io::VtkRealArray vel{"velocity", 3, std::vector<double>(3 * n)};
   io::VtkRealArray speed{"speed", 1, std::vector<double>(n)};
-  io::VtkRealArray pres{"pressure", 1, std::vector<double>(n)};
-  io::VtkRealArray dens{"density", 1, std::vector<double>(n)};
-  io::VtkIntArray kind{"kind", std::vector<std::int64_t>(n)};
-  io::VtkIntArray body{"body", std::vector<std::int64_t>(n)};
-  io::VtkIntArray fs{"free_surface", std::vector<std::int64_t>(n)};
-  io::VtkIntArray id{"id", std::vector<std::int64_t>(n)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
     pts[k] = {p.x[i].x(), p.x[i].y(), 0.0};
-    vel.values[3 * k] = p.v[i].x();
-    vel.values[3 * k + 1] = p.v[i].y();
-    vel.values[3 * k + 2] = 0.0;
     speed.values[k] = p.v[i].norm();
-    pres.values[k] = p.p[i];
-    dens.values[k] = p.rho[i];
-    kind.values[k] = static_cast<std::int64_t>(p.kind[i]);
-    body.values[k] = p.body[i];
-    fs.values[k] = p.free_surface[i];
-    id.values[k] = p.id[i];
   }
-  io::write_vtp(file, pts, {vel, speed, pres, dens}, {kind, body, fs, id});
+  // The particles' fields with the output role (Particles::for_each_field), and the
+  // derived speed right after the velocity, where frames have always had it.
+  std::vector<io::VtkRealArray> reals;
+  std::vector<io::VtkIntArray> ints;
+  io::append_point_data(p, by_id, reals, ints);
+  auto after = std::find_if(reals.begin(), reals.end(), [](const auto& a) { return a.name == "velocity"; });
+  reals.insert(after == reals.end() ? after : after + 1, std::move(speed));
+  io::write_vtp(file, pts, reals, ints);
 }
 
 void write_picture(const std::filesystem::path& file, const Simulation<2>& sim, const CaseSetup& c, int width,
@@ -158,7 +149,7 @@ RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::P
   const std::string resolved_case = io::to_toml(params, case_schema());
   if (opt.restart) {
     if (!files) throw InputError("a restart needs the output directory of the run");
-    const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size());
+    const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size(), io::state_layout(sim.particles()));
     if (ck.resolved_case != resolved_case)
       throw InputError("checkpoint '" + checkpoint_path.string() +
                        "' was written by a run of another case: the case to continue must be the resolved case "
@@ -166,14 +157,11 @@ RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::P
     // The checkpoint holds the particles in the order the run had then (with their ids):
     // that order back first, so that the run goes on bit for bit.
     try {
-      sim.restore_order(ck.id);
+      sim.restore_order(io::state_values<std::int64_t>(ck, "id"));
     } catch (const std::invalid_argument&) {
       throw InputError("checkpoint '" + checkpoint_path.string() + "': its particle ids are not those of the case");
     }
-    auto& p = sim.particles();
-    p.x = ck.x;
-    p.v = ck.v;
-    p.p = ck.p;
+    io::load_state(sim.particles(), ck);  // every field with the state role
     sim.restore_verlet(ck.x_verlet);
     sim.set_clock(ck.time, ck.step);
     frame = static_cast<int>(ck.frame);
@@ -204,9 +192,8 @@ RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::P
   auto last_checkpoint = Clock::now();
   Real last_frame_time = -1.0;
   auto write_checkpoint = [&]() {
-    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, sim.particles().id, sim.particles().x,
-                                           sim.particles().v, sim.particles().p, sim.verlet_positions(),
-                                           resolved_case});
+    io::write_checkpoint(checkpoint_path, {sim.time(), sim.steps(), frame, io::save_state(sim.particles()),
+                                           sim.verlet_positions(), resolved_case});
     last_checkpoint = Clock::now();
   };
   // Frames at their times; a checkpoint with a frame when one is due (by simulated or

@@ -18,6 +18,7 @@
 
 #include "../support/temp_dir.hpp"
 #include "isph/core/error.hpp"
+#include "isph/particles/particles.hpp"
 
 using namespace isph;
 
@@ -25,19 +26,31 @@ namespace {
 
 class Checkpoints : public test::TempDirTest {};
 
+/// The state fields of four particles (the other fields stay empty: not in a checkpoint).
+Particles<2> sample_particles() {
+  Particles<2> p;
+  p.id = {2, 0, 3, 1};  // not in increasing order: the order of a renumbered run
+  for (int k = 0; k < 4; ++k) {
+    p.x.emplace_back(0.1 * k, -0.2 * k);
+    p.v.emplace_back(1.0 + k, 2.0 - k);
+    p.p.push_back(100.0 * k + 0.5);
+  }
+  return p;
+}
+
 io::Checkpoint sample() {
   io::Checkpoint c;
   c.time = 0.125;
   c.step = 417;
   c.frame = 3;
-  c.id = {2, 0, 3, 1};  // not in increasing order: the order of a renumbered run
-  for (int k = 0; k < 4; ++k) {
-    c.x.emplace_back(0.1 * k, -0.2 * k);
-    c.v.emplace_back(1.0 + k, 2.0 - k);
-    c.p.push_back(100.0 * k + 0.5);
-  }
+  c.state = io::save_state(sample_particles());
   c.resolved_case = "[case]\nname = \"x\"\n";
   return c;
+}
+
+/// What a run of Particles<2> expects to read.
+io::Checkpoint read(const std::filesystem::path& file, std::size_t n) {
+  return io::read_checkpoint(file, n, io::state_layout(Particles<2>{}));
 }
 
 void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
@@ -48,7 +61,7 @@ void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
 /// The message of the refusal to read `file`, or "" when it was read.
 std::string refusal(const std::filesystem::path& file) {
   try {
-    io::read_checkpoint(file, 4);
+    read(file, 4);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -60,15 +73,16 @@ struct SectionPlace {
   std::size_t begin, end;  ///< its bytes with their CRC-32
 };
 
-/// Where format 5 puts each section of `c` (the layout in src/io/checkpoint.cpp).
+/// Where format 6 puts each section of `c` (the layout in src/io/checkpoint.cpp): the
+/// state fields of Particles in the order of its registry, each named by its field.
 std::vector<SectionPlace> layout(const io::Checkpoint& c) {
-  const std::size_t n = c.x.size();
+  const std::size_t n = c.section("id").bytes.size() / 8;
   const std::array<std::pair<const char*, std::size_t>, 7> sizes{{{"header", 60},
                                                                   {"resolved case", c.resolved_case.size()},
-                                                                  {"ids", 8 * n},
-                                                                  {"positions", 16 * n},
-                                                                  {"velocities", 16 * n},
-                                                                  {"pressures", 8 * n},
+                                                                  {"x", 16 * n},
+                                                                  {"v", 16 * n},
+                                                                  {"p", 8 * n},
+                                                                  {"id", 8 * n},
                                                                   {"Verlet positions", 16 * c.x_verlet.size()}}};
   std::vector<SectionPlace> out;
   std::size_t at = 0;
@@ -85,14 +99,18 @@ TEST_F(Checkpoints, RoundTripKeepsTheIdsInTheirOrder) {
   const auto c = sample();
   const auto file = dir_ / "checkpoint.bin";
   io::write_checkpoint(file, c);
-  const auto r = io::read_checkpoint(file, 4);
+  const auto r = read(file, 4);
   EXPECT_EQ(r.time, c.time);
   EXPECT_EQ(r.step, c.step);
   EXPECT_EQ(r.frame, c.frame);
-  EXPECT_EQ(r.id, c.id);
-  EXPECT_EQ(r.x, c.x);
-  EXPECT_EQ(r.v, c.v);
-  EXPECT_EQ(r.p, c.p);
+  Particles<2> q;
+  io::load_state(q, r);
+  const auto p = sample_particles();
+  EXPECT_EQ(q.id, p.id);
+  EXPECT_EQ(q.x, p.x);
+  EXPECT_EQ(q.v, p.v);
+  EXPECT_EQ(q.p, p.p);
+  EXPECT_TRUE(q.rho.empty());  // not restart state
   EXPECT_EQ(r.resolved_case, c.resolved_case);
 }
 
@@ -101,7 +119,7 @@ TEST_F(Checkpoints, RoundTripKeepsTheVerletPositions) {
   for (int k = 0; k < 4; ++k) c.x_verlet.emplace_back(0.1 * k + 1e-5, -0.2 * k - 2e-5);
   const auto file = dir_ / "checkpoint.bin";
   io::write_checkpoint(file, c);
-  EXPECT_EQ(io::read_checkpoint(file, 4).x_verlet, c.x_verlet);
+  EXPECT_EQ(read(file, 4).x_verlet, c.x_verlet);
   // Cut in the middle of the Verlet block: refused, with the reason.
   std::string bytes = test::read_all(file);
   bytes.resize(bytes.size() - 8);
@@ -110,7 +128,7 @@ TEST_F(Checkpoints, RoundTripKeepsTheVerletPositions) {
     out << bytes;
   }
   try {
-    io::read_checkpoint(file, 4);
+    read(file, 4);
     FAIL() << "a truncated Verlet block was read";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("Verlet positions"), std::string::npos) << e.what();
@@ -124,12 +142,14 @@ TEST_F(Checkpoints, RefusesAnotherParticleCountAndArraysOfDifferentLengths) {
   const auto file = dir_ / "checkpoint.bin";
   io::write_checkpoint(file, c);
   try {
-    io::read_checkpoint(file, 5);
+    read(file, 5);
     FAIL() << "a checkpoint of 4 particles read for 5";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("holds 4 particles, the case has 5"), std::string::npos) << e.what();
   }
-  c.id.pop_back();
+  auto p = sample_particles();
+  p.id.pop_back();
+  c.state = io::save_state(p);
   EXPECT_THROW(io::write_checkpoint(dir_ / "bad.bin", c), std::invalid_argument);
 }
 
@@ -145,7 +165,7 @@ TEST_F(Checkpoints, RefusesTheFormatWithoutIds) {
     out << bytes;
   }
   try {
-    io::read_checkpoint(file, 4);
+    read(file, 4);
     FAIL() << "a version-2 checkpoint was read";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("format version 2, this isph reads version " +
@@ -236,8 +256,9 @@ TEST_F(Checkpoints, AnEmptyFileAForeignOneAndAnotherVersionAreRefused) {
   bytes[0] = 'J';
   write_bytes(file, bytes);
   EXPECT_NE(refusal(file).find("not an isph checkpoint"), std::string::npos) << refusal(file);
-  // The format before the checksums (version 4) and a newer one: both versions named.
-  for (const std::uint32_t v : {4U, io::Checkpoint::format_version + 1}) {
+  // The format before the checksums (version 4), the one with the ids first (version 5)
+  // and a newer one: both versions named.
+  for (const std::uint32_t v : {4U, 5U, io::Checkpoint::format_version + 1}) {
     bytes = good;
     bytes.replace(8, sizeof v, reinterpret_cast<const char*>(&v), sizeof v);
     write_bytes(file, bytes);

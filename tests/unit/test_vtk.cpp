@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "isph/core/error.hpp"
+#include "isph/io/checkpoint.hpp"
+#include "isph/particles/particles.hpp"
 
 namespace fs = std::filesystem;
 using isph::io::PvdSeries;
@@ -121,7 +123,112 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
+/// The particle set with one field more, declared as a new field of Particles would be:
+/// one line, its roles saying that the frames write it and the checkpoint keeps it.
+struct WithTemperature {
+  isph::Particles<2> particles;
+  std::vector<double> temperature;
+  template <class Self, class F>
+  static void each_field(Self& s, F& f) {
+    s.particles.for_each_field(f);
+    f(isph::Field{"T", isph::field_output | isph::field_state, "temperature"}, s.temperature);
+  }
+  template <class F>
+  void for_each_field(F&& f) {
+    each_field(*this, f);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    each_field(*this, f);
+  }
+};
+
+WithTemperature three_particles() {
+  WithTemperature w;
+  for (int i = 0; i < 3; ++i) {
+    w.particles.add(isph::Vec2(0.1 * i, -0.2 * i), isph::Vec2(1.0 + i, -2.0 * i), 1.0, 1000.0 + i,
+                    static_cast<isph::Kind>(i), i - 1);
+    w.particles.p[static_cast<std::size_t>(i)] = 10.0 * i;
+    w.temperature.push_back(293.15 + 0.5 * i);
+  }
+  w.particles.free_surface[1] = 1;
+  w.particles.id = {2, 0, 1};
+  return w;
+}
+
 }  // namespace
+
+TEST_F(VtkTest, ParticleFieldsWithTheOutputRoleAreThePointData) {
+  const auto w = three_particles();
+  const std::vector<std::size_t> order = w.particles.by_id();  // 1, 2, 0
+  std::vector<VtkRealArray> reals;
+  std::vector<VtkIntArray> ints;
+  isph::io::append_point_data(w.particles, order, reals, ints);
+  // The particles' own fields, in the order frames have always had (speed aside: derived).
+  std::vector<std::string> names;
+  for (const auto& a : reals) names.push_back(a.name);
+  for (const auto& a : ints) names.push_back(a.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"velocity", "pressure", "density", "kind", "body", "free_surface", "id"}));
+
+  // A field added to the registry with the output role is point data too, by its output name.
+  reals.clear();
+  ints.clear();
+  isph::io::append_point_data(w, order, reals, ints);
+  ASSERT_EQ(reals.size(), 4u);
+  EXPECT_EQ(reals.back().name, "temperature");
+  std::vector<std::array<double, 3>> points;
+  for (const std::size_t i : order) points.push_back({w.particles.x[i].x(), w.particles.x[i].y(), 0.0});
+  const auto file = dir_ / "frame.vtp";
+  write_vtp(file, points, reals, ints);
+  const ParsedVtp parsed = parse_vtp(file);
+  ASSERT_EQ(parsed.arrays.count("temperature"), 1u);
+  const auto& t = parsed.arrays.at("temperature");
+  EXPECT_EQ(t.type, "Float64");
+  EXPECT_EQ(t.components, 1);
+  EXPECT_TRUE(same_bits(t.doubles(), {w.temperature[1], w.temperature[2], w.temperature[0]}));
+  const auto& v = parsed.arrays.at("velocity");
+  EXPECT_EQ(v.components, 3);
+  std::vector<double> velocity;  // padded with z = 0, as the points are
+  for (const std::size_t i : order) velocity.insert(velocity.end(), {w.particles.v[i].x(), w.particles.v[i].y(), 0.0});
+  EXPECT_TRUE(same_bits(v.doubles(), velocity));
+  EXPECT_EQ(parsed.arrays.at("kind").ints(), (std::vector<std::int64_t>{1, 2, 0}));
+  EXPECT_EQ(parsed.arrays.at("free_surface").ints(), (std::vector<std::int64_t>{1, 0, 0}));
+  EXPECT_EQ(parsed.arrays.at("id").ints(), (std::vector<std::int64_t>{0, 1, 2}));
+}
+
+TEST_F(VtkTest, ParticleFieldsWithTheStateRoleRoundTripThroughACheckpoint) {
+  const auto w = three_particles();
+  isph::io::Checkpoint c;
+  c.state = isph::io::save_state(w);
+  std::vector<std::string> names;
+  for (const auto& s : c.state) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"x", "v", "p", "id", "T"}));
+  c.resolved_case = "[case]\n";
+  const auto file = dir_ / "checkpoint.bin";
+  isph::io::write_checkpoint(file, c);
+  WithTemperature back;
+  isph::io::load_state(back, isph::io::read_checkpoint(file, 3, isph::io::state_layout(back)));
+  EXPECT_EQ(back.temperature, w.temperature);
+  EXPECT_EQ(back.particles.x, w.particles.x);
+  EXPECT_EQ(back.particles.v, w.particles.v);
+  EXPECT_EQ(back.particles.p, w.particles.p);
+  EXPECT_EQ(back.particles.id, w.particles.id);
+  EXPECT_TRUE(back.particles.rho.empty());  // output only: not restart state
+  // Its section is checked like the others: a flipped bit in it is refused, naming it.
+  std::string bytes = read_all(file);
+  const std::size_t at = bytes.size() - 4 - 4 - 8;  // in T, before its CRC and the empty Verlet section's
+  bytes[at] = static_cast<char>(static_cast<unsigned char>(bytes[at]) ^ 1U);
+  {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  try {
+    isph::io::read_checkpoint(file, 3, isph::io::state_layout(back));
+    FAIL() << "a damaged field section was read";
+  } catch (const isph::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("section 'T': damaged"), std::string::npos) << e.what();
+  }
+}
 
 TEST_F(VtkTest, FrameRoundTripsExactly) {
   const std::vector<std::array<double, 3>> points{

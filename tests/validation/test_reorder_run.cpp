@@ -34,13 +34,17 @@ TEST(ReorderRun, AFailedStepWritesTheStateBeforeItInItsOwnOrder) {
   opt.end_time = 0.1;
   EXPECT_THROW(run_case(setup, params, opt), DivergenceError);
   const auto& S = setup.scene.particles;
-  const auto ck = io::read_checkpoint(out / "checkpoint.bin", S.size());
+  const auto ck = io::read_checkpoint(out / "checkpoint.bin", S.size(), io::state_layout(S));
   EXPECT_EQ(ck.step, 0);
   std::vector<std::int64_t> ids(S.size());
   std::iota(ids.begin(), ids.end(), 0);
-  EXPECT_EQ(ck.id, ids);
+  EXPECT_EQ(io::state_values<std::int64_t>(ck, "id"), ids);
+  const auto x = io::state_values<Vec2>(ck, "x");
+  const auto p = io::state_values<Real>(ck, "p");
+  ASSERT_EQ(x.size(), S.size());
+  ASSERT_EQ(p.size(), S.size());
   std::size_t differ = 0;
-  for (std::size_t i = 0; i < S.size(); ++i) differ += !(ck.x[i] == S.x[i] && ck.p[i] == 0.0);
+  for (std::size_t i = 0; i < S.size(); ++i) differ += !(x[i] == S.x[i] && p[i] == 0.0);
   EXPECT_EQ(differ, 0u) << "particles whose checkpointed state is not the scene's";
   fs::remove_all(out);
 }

@@ -5,7 +5,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
+
+#include "isph/particles/fields.hpp"
 
 namespace isph::io {
 
@@ -26,6 +30,38 @@ struct VtkIntArray {
 /// run writes z = 0. Throws isph::OutputError.
 void write_vtp(const std::filesystem::path& path, const std::vector<std::array<double, 3>>& points,
                const std::vector<VtkRealArray>& reals, const std::vector<VtkIntArray>& ints);
+
+/// Appends a point-data array for every field of `owner` (anything with for_each_field)
+/// that has the field_output role, in the owner's order of its fields, under the field's
+/// output name; point k holds the value of index order[k]. A floating-point field becomes
+/// a Float64 scalar, a vector field a Float64 vector of 3 components (zero beyond its
+/// dimension: the points are 3D), an integer or enumeration field an Int64 array.
+template <class Owner>
+void append_point_data(const Owner& owner, const std::vector<std::size_t>& order, std::vector<VtkRealArray>& reals,
+                       std::vector<VtkIntArray>& ints) {
+  const std::size_t n = order.size();
+  owner.for_each_field([&](const Field& field, const auto& a) {
+    if (!field.has(field_output)) return;
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if constexpr (std::is_floating_point_v<T>) {
+      VtkRealArray r{field.output_name, 1, std::vector<double>(n)};
+      for (std::size_t k = 0; k < n; ++k) r.values[k] = static_cast<double>(a[order[k]]);
+      reals.push_back(std::move(r));
+    } else if constexpr (std::is_integral_v<T> || std::is_enum_v<T>) {
+      VtkIntArray r{field.output_name, std::vector<std::int64_t>(n)};
+      for (std::size_t k = 0; k < n; ++k) r.values[k] = static_cast<std::int64_t>(a[order[k]]);
+      ints.push_back(std::move(r));
+    } else {
+      constexpr int components = FieldTraits<T>::components;
+      static_assert(components <= 3, "a point-data vector has at most 3 components");
+      VtkRealArray r{field.output_name, 3, std::vector<double>(3 * n, 0.0)};
+      for (std::size_t k = 0; k < n; ++k)
+        for (int d = 0; d < components; ++d)
+          r.values[3 * k + static_cast<std::size_t>(d)] = static_cast<double>(a[order[k]][d]);
+      reals.push_back(std::move(r));
+    }
+  });
+}
 
 /// The ParaView time series. Every add() rewrites the .pvd atomically, so that the
 /// file on disk is always complete and lists only frames that exist.

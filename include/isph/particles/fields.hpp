@@ -2,13 +2,34 @@
 // The registry of per-particle fields: every per-particle array of the particle set (and
 // of each stage that keeps one) is named once in its owner's for_each_field, and what
 // goes over all of them (renumbering, output, growth) loops over that list instead of
-// naming the arrays again. A field's type says its component count (FieldTraits).
+// naming the arrays again. A field's type says its component count (FieldTraits), its
+// declaration (Field) what else goes over it: the frames (output) and the checkpoint (state).
 #include <cstdint>
 #include <vector>
 
 #include "isph/core/types.hpp"
 
 namespace isph {
+
+/// What goes over a field besides renumbering and growth, as flags of Field::roles.
+enum FieldRole : unsigned {
+  field_output = 1U,  ///< written as point data of every frame (io::append_point_data)
+  field_state = 2U,   ///< restart state: a section of the checkpoint (io::save_state)
+};
+
+/// One field's declaration in its owner's for_each_field: its name, its roles and the name
+/// of its point-data array in the frames. It converts to its name, so that a visitor which
+/// needs only the name (renumbering, growth) takes a const char*, and an owner whose fields
+/// have no roles may pass the bare name.
+struct Field {
+  const char* name;
+  unsigned roles = 0;
+  const char* output_name = nullptr;  ///< the frames' array name; the field's name when null
+  constexpr Field(const char* field_name, unsigned field_roles = 0, const char* array_name = nullptr)
+      : name(field_name), roles(field_roles), output_name(array_name ? array_name : field_name) {}
+  constexpr operator const char*() const { return name; }  // NOLINT(google-explicit-constructor)
+  [[nodiscard]] constexpr bool has(FieldRole r) const { return (roles & r) != 0; }
+};
 
 /// Components of one particle's value of a field, and its zero.
 template <class T>

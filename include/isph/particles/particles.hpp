@@ -43,10 +43,11 @@ struct Particles {
   std::vector<Vec<D>> n0;   ///< wall particles: unit outward normal at t = 0 (zero otherwise)
   std::vector<Vec<D>> n;    ///< wall particles: the normal now
 
-  /// The registry of the particle set's fields: f(name, array) for each, in one list.
+  /// The registry of the particle set's fields: f(Field, array) for each, in one list.
   /// Adding a per-particle field is its member above and one line here; renumbering
-  /// (Simulation::reorder_particles), growth (add) and shrink_to_fit follow it, and an
-  /// output can write every field by name (FieldTraits gives its component count).
+  /// (Simulation::reorder_particles), growth (add) and shrink_to_fit follow it, the frames
+  /// write the fields with field_output (io::append_point_data) and the checkpoint holds
+  /// those with field_state (io::save_state, io::load_state).
   template <class F>
   void for_each_field(F&& f) {
     each_field(*this, f);
@@ -111,19 +112,20 @@ struct Particles {
  private:
   template <class Self, class F>
   static void each_field(Self& s, F& f) {
-    f("x", s.x);
-    f("v", s.v);
-    f("x0", s.x0);
-    f("m", s.m);
-    f("rho", s.rho);
-    f("p", s.p);
-    f("kind", s.kind);
-    f("body", s.body);
-    f("mirror", s.mirror);
-    f("free_surface", s.free_surface);
-    f("id", s.id);
-    f("n0", s.n0);
-    f("n", s.n);
+    // The order of each role is the order of its arrays in the frames and the checkpoint.
+    f(Field{"x", field_state}, s.x);  // the frames' points
+    f(Field{"v", field_output | field_state, "velocity"}, s.v);
+    f(Field{"x0"}, s.x0);
+    f(Field{"m"}, s.m);
+    f(Field{"p", field_output | field_state, "pressure"}, s.p);
+    f(Field{"rho", field_output, "density"}, s.rho);
+    f(Field{"kind", field_output}, s.kind);
+    f(Field{"body", field_output}, s.body);
+    f(Field{"mirror"}, s.mirror);
+    f(Field{"free_surface", field_output}, s.free_surface);
+    f(Field{"id", field_output | field_state}, s.id);
+    f(Field{"n0"}, s.n0);
+    f(Field{"n"}, s.n);
   }
 };
 
