@@ -82,7 +82,7 @@ def draw(out: pathlib.Path, png=None):
         "x, v, x0, m, rho, p, kind, body, mirror, free_surface, id, n\n"
         "each array named once in for_each_field (fields.hpp):\n"
         "renumbering loops over that list (permute_fields)",
-        colour=DATA, hook="new per-particle field: one line in for_each_field (+ write_frame for output)")
+        colour=DATA, hook="new per-particle field: one line in for_each_field (roles: output, state)")
     box(ax, 6.7, dy, 5.9, 1.3, "StepFields<D> and the stages' own arrays",
         "is_fluid, v_old, v_star, acc, rho_op (step_fields.hpp)\n"
         "PairCache<D>, NeighborList: the step's pairs\n"
