@@ -5,5 +5,6 @@ target_sources(isph_io PRIVATE
   checkpoint.cpp
   parameters.cpp
   run_lock.cpp
+  same_settings.cpp
   setting.cpp
   vtk.cpp)

@@ -185,10 +185,11 @@ RunSummary run_case_with(const CaseSetup& c, Particles<2> particles, const io::P
   if (opt.restart) {
     if (!files) throw InputError("a restart needs the output directory of the run");
     const auto ck = io::read_checkpoint(checkpoint_path, sim.particles().size(), io::state_layout(sim.particles()));
-    if (ck.resolved_case != resolved_case)
-      throw InputError("checkpoint '" + checkpoint_path.string() +
-                       "' was written by a run of another case: the case to continue must be the resolved case "
-                       "of that run, unchanged (" + (opt.out_dir / "case.toml").string() + ", with no --set)");
+    std::string why;
+    if (ck.resolved_case != resolved_case && !io::same_settings(ck.resolved_case, params, case_schema(), &why))
+      throw InputError("checkpoint '" + checkpoint_path.string() + "' was written by a run of another case (" + why +
+                       "): the case to continue must be the resolved case of that run, unchanged (" +
+                       (opt.out_dir / "case.toml").string() + ", with no --set)");
     // The checkpoint holds the particles in the order the run had then (with their ids):
     // that order back first, so that the run goes on bit for bit.
     try {

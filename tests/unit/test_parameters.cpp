@@ -689,3 +689,46 @@ TEST(EditDistance, Levenshtein) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// Comparing a stored resolved case with the current settings (restarts)
+
+namespace {
+
+/// The test schema with one more key: the schema of a later version.
+Schema later_schema() {
+  Schema s = test_schema();
+  s.add({.key = "case.added", .type = ParamType::integer, .default_toml = "3", .doc = "A key added later"});
+  return s;
+}
+
+}  // namespace
+
+TEST(SameSettings, AStoredCaseWithoutAKeyAddedSinceMatchesItsDefault) {
+  const std::string stored = to_toml(read_case_text("[case]\nsteps = 7\n", "case.toml", test_schema()), test_schema());
+  const Parameters now = read_case_text(stored, "case.toml", later_schema());
+  std::string why;
+  EXPECT_NE(stored, to_toml(now, later_schema()));  // the texts differ: the new key is written
+  EXPECT_TRUE(isph::io::same_settings(stored, now, later_schema(), &why)) << why;
+}
+
+TEST(SameSettings, DocCommentsDoNotCount) {
+  const Parameters now = read_case_text("[case]\nsteps = 7\n", "case.toml", test_schema());
+  EXPECT_TRUE(isph::io::same_settings("# another comment\n[case]\nsteps = 7  # seven\n", now, test_schema()));
+}
+
+TEST(SameSettings, AChangedValueIsNamed) {
+  const Parameters now = read_case_text("[case]\nsteps = 7\n", "case.toml", later_schema());
+  std::string why;
+  EXPECT_FALSE(isph::io::same_settings("[case]\nsteps = 7\nadded = 4\n", now, later_schema(), &why));
+  EXPECT_THAT(why, HasSubstr("'case.added' is 4 there and 3 here"));
+  EXPECT_FALSE(isph::io::same_settings("[case]\nsteps = 8\n", now, later_schema(), &why));
+  EXPECT_THAT(why, HasSubstr("case.steps"));
+}
+
+TEST(SameSettings, AStoredKeyTheSchemaNoLongerHasIsRefusedWithTheReadersMessage) {
+  const Parameters now = read_case_text("", "case.toml", test_schema());
+  std::string why;
+  EXPECT_FALSE(isph::io::same_settings("[case]\nremoved = 1\n", now, test_schema(), &why));
+  EXPECT_THAT(why, HasSubstr("case.removed"));
+}

@@ -97,6 +97,13 @@ Parameters read_case_file(const std::filesystem::path& path, const Schema& schem
 /// schema order. read_case_text(to_toml(p)) gives back p.
 std::string to_toml(const Parameters& params, const Schema& schema);
 
+/// Whether `stored`, a resolved case written by an earlier run (its case.toml or its
+/// checkpoint's copy), sets every setting as `current` does when read against this schema:
+/// keys the schema gained since take their defaults, and doc comments do not count. On a
+/// difference `why` (if given) names the first key that differs, or why `stored` cannot be read.
+bool same_settings(std::string_view stored, const Parameters& current, const Schema& schema,
+                   std::string* why = nullptr);
+
 /// A value as a TOML literal, as to_toml writes it: "1.0", "4", "true", "\"word\"", "[0.0, -9.81]".
 std::string toml_value(const ParamValue& value);
 
