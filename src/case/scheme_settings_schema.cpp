@@ -13,6 +13,12 @@ const NameTable<SourceTerm>& source_term_names() {
   return t;
 }
 
+const NameTable<PressureStopping>& pressure_stopping_names() {
+  static const NameTable<PressureStopping> t{{PressureStopping::residual, "residual"},
+                                             {PressureStopping::density_error, "density-error"}};
+  return t;
+}
+
 const NameTable<linalg::SolverType>& solver_type_names() {
   static const NameTable<linalg::SolverType> t{{linalg::SolverType::bicgstab, "bicgstab"},
                                                {linalg::SolverType::eigen_bicgstab, "eigen-bicgstab"},
@@ -261,6 +267,16 @@ io::Settings<S> declare() {
         member(&S::solver, &SolverSettings::amg_setup_interval));
   k.add({.key = "pressure.tolerance", .range = "(0, 0.5]", .doc = "stop at this normalised residual |b - Ax| / |b|"},
         member(&S::solver, &SolverSettings::tolerance));
+  k.add({.key = "pressure.stopping",
+         .doc = "when the solve stops: at pressure.tolerance on |b - Ax| / |b|, or when the RMS density error that "
+                "the residual leaves after the correction, dt^2 |r_i| / V_i, is below pressure.density_error (the "
+                "test of DFSPH and IISPH; docs/performance.md)"},
+        &S::pressure_stopping, pressure_stopping_names());
+  k.add({.key = "pressure.density_error",
+         .range = "(0, 0.5]",
+         .doc = "with pressure.stopping = density-error: the RMS |rho - rho0| / rho0 that the solve may leave; "
+                "unused otherwise"},
+        &S::density_error);
   k.add({.key = "pressure.max_iterations", .range = "[1, 1e6]", .doc = "iteration limit of one solve"},
         member(&S::solver, &SolverSettings::max_iterations));
   k.add({.key = "pressure.free_surface_threshold",

@@ -236,6 +236,8 @@ void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepF
   }
   b_.resize(rows);
   x_.resize(rows);
+  row_volume_.resize(static_cast<std::size_t>(rows));
+  dt_ = dt;
 
   const auto ni = static_cast<std::int64_t>(n);
   const bool offsets = walls.has_dummy_offsets();
@@ -252,7 +254,7 @@ void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepF
       int* cols = csr_.cols(r);
       Real* vals = csr_.vals(r);
       int len = 1;
-      Real diag = 0.0, rhs = 0.0;
+      Real diag = 0.0, rhs = 0.0, volume = 0.0;
       // A wall particle and the dummy particles that copy its pressure share one
       // unknown, so its equation is the volume-weighted sum of the equations of the
       // whole group (a fluid particle's group is itself). Weighting every row by its
@@ -262,6 +264,7 @@ void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepF
       for (auto g = walls.group_begin(i); g < walls.group_end(i); ++g) {
         const auto q = walls.group_member(i, g);
         const Real Vq = p.m[q] / rho_op[q];
+        volume += Vq;
         for (auto e = nl.begin(q); e < nl.end(q); ++e) {
           const auto j = nl.indices[e];
           // Between two boundary particles there is no equation to satisfy: the wall
@@ -330,6 +333,7 @@ void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepF
       // hypre's IJ interface take any column order (sorting would cost time for nothing).
       csr_.finish_row_unsorted(r, len);
       b_[r] = rhs;
+      row_volume_[static_cast<std::size_t>(r)] = volume;
       x_[r] = p.p[i];  // warm start from the last step's pressure
     }
   }
@@ -389,13 +393,31 @@ void PressureProjection<D>::fix_closed_domain(const Particles<D>& p, const StepF
 }
 
 template <int D>
+Real PressureProjection<D>::density_error_tolerance(const SchemeSettingsOf<D>& s) const {
+  // Row r is V_r times Eq. 13 (V_r the volume of its pressure group), so a residual r_r
+  // leaves the corrected velocity a divergence dt r_r / V_r and the density an error
+  // dt^2 r_r / V_r after the step. With equal volumes its RMS over the rows is
+  // density_error when |r| = density_error sqrt(sum V_r^2) / dt^2, the normalised
+  // residual below (rows of larger volume, the wall groups, weigh more in |r|). Summed in
+  // row order, so the tolerance, like the solve, does not depend on the number of threads.
+  const Real bn = b_.norm();
+  if (!(bn > 0.0) || !(dt_ > 0.0)) return s.solver.tolerance;
+  Real v2 = 0.0;
+  for (std::size_t r = 0; r < row_volume_.size(); ++r)
+    if (!row_isolated_[r]) v2 += row_volume_[r] * row_volume_[r];
+  return std::clamp(s.density_error * std::sqrt(v2) / (dt_ * dt_ * bn), 1e-14, 0.5);
+}
+
+template <int D>
 void PressureProjection<D>::solve(std::size_t particles, const SchemeSettingsOf<D>& s, StepReport& report) {
   // A kept AMG hierarchy stays valid in the particles' numbering, which changes only
   // when they are renumbered; the unknowns' own numbering changes every step.
   const linalg::RowSpace space{&row_place_, static_cast<int>(particles), numbering_};
   int iterations = 0, setups = 0;
+  linalg::SolverSettings settings = s.solver;
   for (;;) {
-    const auto res = solver_.solve(A_, b_, x_, s.solver, keep_amg(s) ? &space : nullptr);
+    if (s.pressure_stopping == PressureStopping::density_error) settings.tolerance = density_error_tolerance(s);
+    const auto res = solver_.solve(A_, b_, x_, settings, keep_amg(s) ? &space : nullptr);
     iterations += res.iterations;
     setups += res.setups;
     report.residual = res.residual;

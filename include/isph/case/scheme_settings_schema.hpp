@@ -11,6 +11,7 @@
 namespace isph {
 
 const NameTable<SourceTerm>& source_term_names();
+const NameTable<PressureStopping>& pressure_stopping_names();
 const NameTable<linalg::SolverType>& solver_type_names();
 const NameTable<linalg::Preconditioner>& preconditioner_names();
 const NameTable<OperatorDensity>& operator_density_names();

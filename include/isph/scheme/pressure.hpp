@@ -78,6 +78,9 @@ class PressureProjection {
   /// again, as on the rest of the surface), in the assembled system itself. True when any
   /// was, so that the system is to be solved again.
   bool release_tension(StepReport& report);
+  /// The normalised residual that leaves an RMS density error of s.density_error
+  /// (pressure.stopping = density-error).
+  [[nodiscard]] Real density_error_tolerance(const SchemeSettingsOf<D>& s) const;
   /// Makes the pressure system of a domain without free surface (closed_) solvable
   /// (SchemeSettings::closed_domain).
   void fix_closed_domain(const Particles<D>& p, const StepFields<D>& f, const SchemeSettingsOf<D>& s);
@@ -113,6 +116,8 @@ class PressureProjection {
   std::vector<int> row_place_;
   std::uint64_t numbering_ = 0;
   linalg::Vector b_, x_;
+  std::vector<Real> row_volume_;  ///< V_r: the volume of each row's pressure group
+  Real dt_ = 0.0;                 ///< the step of the last assembly
 };
 
 }  // namespace isph

@@ -17,6 +17,12 @@ namespace isph {
 /// summation density of Eq. 8 at the step's start.
 enum class SourceTerm { divergence_free, density_invariant, mixed };
 
+/// When the pressure solve stops: at a normalised residual |b - Ax| / |b| (the solver's
+/// own test), or when the density error that the residual leaves after the correction,
+/// in the RMS over the unknowns, is below a fraction of rho0 (the measure DFSPH and IISPH
+/// stop on; Bender & Koschier 2015, Ihmsen et al. 2014).
+enum class PressureStopping { residual, density_error };
+
 /// The density the operators Eq. 10-13 use: the reference density of the
 /// incompressible fluid, or the summation density of Eq. 8.
 enum class OperatorDensity { reference, summation };
@@ -159,6 +165,8 @@ struct SchemeSettingsOf {
   Real surface_correction_min_det = 0.05;
   bool background_pressure = false;    ///< Hu & Adams (2009), section 2.5 (off by default, see docs/numerics.md)
   linalg::SolverSettings solver;
+  PressureStopping pressure_stopping = PressureStopping::residual;
+  Real density_error = 1e-3;  ///< with PressureStopping::density_error: the RMS |rho - rho0| / rho0 left
   Real cfl = 0.25;            ///< Eq. 14, velocity term
   Real force_factor = 0.25;   ///< Eq. 14, body-force term
   Real viscous_factor = 0.125;  ///< Morris (1997): dt <= factor h^2 / nu (explicit viscous step only)
