@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
+#include "isph/diagnostics/contour_area.hpp"
 #include "isph/validate/arrival.hpp"
 #include "isph/validate/probes.hpp"
 #include "isph/validate/released_column.hpp"
@@ -70,7 +72,22 @@ CaseResult dam_break(const CaseOptions& o) {
   // The first step from rest against potential flow at t = 0+ (released_column).
   Real face_err = nan, top_err = nan, inner_err = nan;
   FrontStart front0{nan, nan, Vec2::Zero()};
+  // The fluid's extent beside the measures (reported): the contour area of the kernel sum
+  // 1/2 (diagnostics/contour_area.hpp) at the first step, every tenth and the last, its
+  // largest departure from the first over the run; with the wall safeguard off
+  // (boundary.wall_clearance = 0) nothing else keeps a particle off a wall line, so the
+  // crossings count with it (the runner's container check).
+  std::optional<ContourArea<2>> contour;
+  Real area0 = nan, area_end = nan, area_drift = 0.0;
+  auto measure_area = [&](const Simulation<2>& sim) {
+    const auto& s = sim.settings();
+    if (!contour) contour.emplace(make_kernel<2>(s.kernel, s.h()), s.dx);
+    area_end = contour->measure(sim.particles(), s.rho0, s.periodic);
+    if (std::isnan(area0)) area0 = area_end;
+    area_drift = std::max(area_drift, std::abs(area_end / area0 - 1.0));
+  };
   auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    if (sim.steps() == 1 || sim.steps() % 10 == 0) measure_area(sim);
     const auto& P = sim.particles();
     const Real d = sim.settings().dx;  // an override of the spacing counts
     Real front = 0.0, height = 0.0;
@@ -100,7 +117,7 @@ CaseResult dam_break(const CaseOptions& o) {
       front0 = front_start(sim, a, column_height, g);
     }
   };
-  const auto r = run_builtin("dam-break", {"discretisation.spacing=" + num(dx)}, end, o, on_step);
+  const auto r = run_builtin("dam-break", {"discretisation.spacing=" + num(dx)}, end, o, on_step, measure_area);
   fill_common(res, r);
   // The front's history from rest: Z(0) = 1, the column's face (the outermost particle
   // stands at a - dx/2).
@@ -240,6 +257,13 @@ CaseResult dam_break(const CaseOptions& o) {
                 100.0 * worst_front, worst_front_T, 100.0 * worst_front_p, 100.0 * worst_front_o);
   res.notes.emplace_back(b);
   res.convergence_error = fit.worst_residual;
+  std::snprintf(b, sizeof b,
+                "walls: %lld fluid particle-steps across a wall line (at most %lld in one step), the safeguard "
+                "(boundary.wall_clearance) acting %lld times; contour area (kernel sum 1/2): largest change from the "
+                "first step %.3g %%, at the end %+.3g %%",
+                static_cast<long long>(r.summary.wall_crossings), static_cast<long long>(r.summary.max_wall_crossings),
+                static_cast<long long>(r.summary.wall_contacts), 100.0 * area_drift, 100.0 * (area_end / area0 - 1.0));
+  res.notes.emplace_back(b);
 
   res.panels.push_back({"surge front", "T = t sqrt(g/a)", "Z = z/a", false});
   res.panels.push_back({"residual height at the closed wall", "tau = t sqrt(g/a)", "H = h/a", false});
