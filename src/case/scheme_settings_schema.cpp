@@ -333,6 +333,12 @@ io::Settings<S> declare() {
          .doc = "unilateral contacts: the fraction of a contact's gap deficit (its distance to the wall line below "
                 "dx/2, where the fluid starts) that the projection opens in one step; 0 = velocities only"},
         &S::contact_relaxation);
+  k.add({.key = "boundary.contact_density_relaxation",
+         .doc = "unilateral contacts with pressure.source = mixed: a contact's row takes the summation density's "
+                "error like an interior particle's (true), or the divergence-free source of Eq. 5 alone (false): "
+                "its support is cut by the free surface, so its density is low at rest and the error term pulls it "
+                "towards its neighbours, the wall among them (docs/numerics.md)"},
+        &S::contact_density_relaxation);
   k.add({.key = "pressure.operator_density",
          .doc = "density in the operators Eq. 10-13: rho0, or the summation density of Eq. 8"},
         &S::operator_density, operator_density_names());

@@ -298,12 +298,16 @@ void PressureProjection<D>::assemble(Real dt, const Particles<D>& p, const StepF
           // intermediate density rho* = rho^n (1 - dt div v*) from Eq. 1.
           const Real rho_star = p.rho[q] * (1.0 - dt * div_[q]);
           src = -(s.rho0 - rho_star) / (s.rho0 * dt * dt);
-        } else if (s.source == SourceTerm::mixed && is_fluid[q]) {
+        } else if (s.source == SourceTerm::mixed && is_fluid[q] &&
+                   (s.contact_density_relaxation || !(with_contacts && contact_[q]))) {
           // Asai et al. (2012): the divergence-free source plus the density error of the
           // summation density (Eq. 8, at the step's start), relaxed by gamma:
           //   div((1/rho) grad p) = div v* / dt + gamma (rho0 - rho) / (rho0 dt^2),
           // so that the corrected velocity's divergence is gamma (rho - rho0) / (rho0 dt):
-          // a compressed particle is made to spread, gamma of its error in one step.
+          // a compressed particle is made to spread, gamma of its error in one step. A
+          // unilateral contact's support is cut by the free surface, so its summation
+          // density is low at rest; with boundary.contact_density_relaxation = false it
+          // keeps Eq. 5's source and the gap term alone.
           src -= s.density_relaxation * (s.rho0 - p.rho[q]) / (s.rho0 * dt * dt);
         }
         if (with_contacts && contact_[q]) src += gap_source_[q] / (dt * dt);

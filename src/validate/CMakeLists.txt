@@ -6,6 +6,7 @@ target_sources(isph_studies PRIVATE
   cases.cpp
   cavity.cpp
   channel.cpp
+  contour_front.cpp
   dam_break.cpp
   frames.cpp
   hydrostatic.cpp

@@ -61,6 +61,12 @@ void fill_common(CaseResult& res, const CaseRun& r) {
   res.shifting = r.setup.scheme.shifting;
   if (r.summary.failed_solves > 0)
     res.notes.push_back(std::to_string(r.summary.failed_solves) + " pressure solves missed their tolerance");
+  // With the wall safeguard off (boundary.wall_clearance = 0) only the pressure keeps the
+  // fluid off the walls: the runner's container check counts what crosses a wall line.
+  res.notes.push_back("walls: " + std::to_string(r.summary.wall_crossings) +
+                      " fluid particle-steps across a wall line (at most " +
+                      std::to_string(r.summary.max_wall_crossings) + " in one step), the safeguard "
+                      "(boundary.wall_clearance) acting " + std::to_string(r.summary.wall_contacts) + " times");
 }
 
 /// Linear interpolation of a sampled history at time t (NaN outside it).

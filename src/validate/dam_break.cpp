@@ -14,6 +14,7 @@
 
 #include "isph/diagnostics/contour_area.hpp"
 #include "isph/validate/arrival.hpp"
+#include "isph/validate/contour_front.hpp"
 #include "isph/validate/probes.hpp"
 #include "isph/validate/released_column.hpp"
 
@@ -59,24 +60,25 @@ CaseResult dam_break(const CaseOptions& o) {
   const auto ko_ref = read_reference_csv(reference_dir() / "koshizuka_oka_1996_front.csv");
   const auto converged_file = reference_dir() / "dam_break_sph_converged_front.csv";
   const bool have_converged = std::filesystem::exists(converged_file);
-  // Three readings of the front and two of the height: the SPH surface, where the
+  // Four readings of the front and two of the height: the SPH surface, where the
   // kernel sum of the fluid falls to 1/2 along a probe line (dx/2 above the floor; dx/2
-  // off the wall); the outermost fluid particle plus dx/2 (the cell it stands for); and
-  // the outermost particle of the body of fluid connected to the column through the
-  // kernel support 2h (connected_fluid), plus dx/2, which leaves out the loose particles
-  // that the tongue sheds ahead of itself once it is thin. The verdict takes the
-  // connected body for the front (the surge's tongue is too thin for a kernel sum, and
-  // a lone particle ahead of it is not the surge) and the kernel sum for the height
-  // (the column is thick; a particle can stick out).
-  std::vector<Real> T, Z, Hh, Zp, Hp, Zc;
+  // off the wall); the outermost fluid particle plus dx/2 (the cell it stands for); the
+  // outermost particle of the body of fluid connected to the column through the kernel
+  // support 2h (connected_fluid), plus dx/2; and the farthest reach of the region of
+  // kernel sum C >= 1/2 joined to the column (contour_front). The verdict takes the body
+  // joined through 2h for the front: a particle with no fluid particle within 2h does not
+  // interact with the fluid, so it is not the surge; the kernel-sum region leaves out
+  // the thin tongue itself, whose particles at these spacings stand a little farther
+  // apart than the fill's (cases/dam-break/README.md). For the height it takes the
+  // kernel sum on the probe line (the column is thick; a particle can stick out).
+  std::vector<Real> T, Z, Hh, Zp, Hp, Zc, Zs;
   // The first step from rest against potential flow at t = 0+ (released_column).
   Real face_err = nan, top_err = nan, inner_err = nan;
   FrontStart front0{nan, nan, Vec2::Zero()};
-  // The fluid's extent beside the measures (reported): the contour area of the kernel sum
-  // 1/2 (diagnostics/contour_area.hpp) at the first step, every tenth and the last, its
-  // largest departure from the first over the run; with the wall safeguard off
-  // (boundary.wall_clearance = 0) nothing else keeps a particle off a wall line, so the
-  // crossings count with it (the runner's container check).
+  // The kernel sum's region at every step (diagnostics/contour_area.hpp): the front's
+  // reading, and the fluid's extent beside the measures (reported), its contour area's
+  // largest departure from the first step over the run (the wall crossings are in every
+  // case's notes, fill_common).
   std::optional<ContourArea<2>> contour;
   Real area0 = nan, area_end = nan, area_drift = 0.0;
   auto measure_area = [&](const Simulation<2>& sim) {
@@ -87,7 +89,7 @@ CaseResult dam_break(const CaseOptions& o) {
     area_drift = std::max(area_drift, std::abs(area_end / area0 - 1.0));
   };
   auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
-    if (sim.steps() == 1 || sim.steps() % 10 == 0) measure_area(sim);
+    measure_area(sim);
     const auto& P = sim.particles();
     const Real d = sim.settings().dx;  // an override of the spacing counts
     Real front = 0.0, height = 0.0;
@@ -105,6 +107,7 @@ CaseResult dam_break(const CaseOptions& o) {
     T.push_back(sim.time() / tscale);
     Zp.push_back((front + 0.5 * d) / a);
     Zc.push_back((connected + 0.5 * d) / a);
+    Zs.push_back(contour_front(*contour, P.x[seed]) / a);
     Hp.push_back((height + 0.5 * d) / a);
     const int n = static_cast<int>(std::lround(4.0 * width / d));
     Z.push_back(surface_crossing(sim, {0.5 * d, 0.5 * d}, {width, 0.5 * d}, n).x() / a);
@@ -117,13 +120,14 @@ CaseResult dam_break(const CaseOptions& o) {
       front0 = front_start(sim, a, column_height, g);
     }
   };
-  const auto r = run_builtin("dam-break", {"discretisation.spacing=" + num(dx)}, end, o, on_step, measure_area);
+  const auto r = run_builtin("dam-break", {"discretisation.spacing=" + num(dx)}, end, o, on_step);
   fill_common(res, r);
   // The front's history from rest: Z(0) = 1, the column's face (the outermost particle
   // stands at a - dx/2).
-  std::vector<Real> TA = T, ZA = Zc;
+  std::vector<Real> TA = T, ZA = Zc, ZS = Zs;
   TA.insert(TA.begin(), 0.0);
   ZA.insert(ZA.begin(), 1.0);
+  ZS.insert(ZS.begin(), 1.0);
   const Real Tend = end / tscale;
   char b[600];
 
@@ -144,6 +148,18 @@ CaseResult dam_break(const CaseOptions& o) {
     std::string t = "arrival residuals T_k - T_k(SPH) - dT at Z_k =";
     for (std::size_t k = 0; k < mm.size(); ++k) {
       std::snprintf(b, sizeof b, " %.2f: %+.3f%s", mm[k].second, fit.residual[k], k + 1 < mm.size() ? "," : "");
+      t += b;
+    }
+    res.notes.push_back(t);
+    // The front read where the kernel sum's region ends, beside the verdict's reading.
+    const auto old = fit_arrivals(TA, ZS, mm);
+    t = "the front read as the farthest reach of the kernel-sum region C >= 1/2 joined to the column "
+        "(validate::contour_front): dT = " + fmt3(old.offset);
+    std::snprintf(b, sizeof b, ", largest residual %.3g, speed dZ/dT over 1 <= T <= 3 %.4g; residuals at Z_k =",
+                  old.worst_residual, least_squares_slope(T, Zs, 1.0, 3.0));
+    t += b;
+    for (std::size_t k = 0; k < mm.size(); ++k) {
+      std::snprintf(b, sizeof b, " %.2f: %+.3f%s", mm[k].second, old.residual[k], k + 1 < mm.size() ? "," : "");
       t += b;
     }
     res.notes.push_back(t);
@@ -258,11 +274,8 @@ CaseResult dam_break(const CaseOptions& o) {
   res.notes.emplace_back(b);
   res.convergence_error = fit.worst_residual;
   std::snprintf(b, sizeof b,
-                "walls: %lld fluid particle-steps across a wall line (at most %lld in one step), the safeguard "
-                "(boundary.wall_clearance) acting %lld times; contour area (kernel sum 1/2): largest change from the "
-                "first step %.3g %%, at the end %+.3g %%",
-                static_cast<long long>(r.summary.wall_crossings), static_cast<long long>(r.summary.max_wall_crossings),
-                static_cast<long long>(r.summary.wall_contacts), 100.0 * area_drift, 100.0 * (area_end / area0 - 1.0));
+                "contour area (kernel sum 1/2): largest change from the first step %.3g %%, at the end %+.3g %%",
+                100.0 * area_drift, 100.0 * (area_end / area0 - 1.0));
   res.notes.emplace_back(b);
 
   res.panels.push_back({"surge front", "T = t sqrt(g/a)", "Z = z/a", false});
@@ -271,6 +284,7 @@ CaseResult dam_break(const CaseOptions& o) {
   write(o, res, "front.csv", T, Z, "SPH, kernel sum 1/2", "line", 0);
   write(o, res, "front_particle.csv", T, Zp, "SPH, outermost particle", "line", 0);
   write(o, res, "front_connected.csv", TA, ZA, "SPH, connected fluid", "line", 0);
+  write(o, res, "front_contour.csv", TA, ZS, "SPH, kernel-sum region joined to the column", "line", 0);
   {
     std::vector<Real> sT;
     for (Real t : TA) sT.push_back(t + fit.offset);

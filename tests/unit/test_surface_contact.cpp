@@ -160,3 +160,29 @@ TEST(SurfaceContact, GapBelowTheFillDistanceIsOpened) {
                                sink);
   for (const auto i : middle(still)) EXPECT_LT(std::abs(still.particles().v[i].y()), 1e-3 * target);
 }
+
+// With the mixed source a contact's row may leave out the density error: a film one
+// particle thick is all contacts, and its summation density is low at rest because its
+// support is cut by the free surface. With boundary.contact_density_relaxation = false
+// every row of the film takes Eq. 5's source, so the step is the divergence-free
+// source's exactly; with the error term (the default) the film's pressure differs.
+TEST(SurfaceContact, ContactsMayKeepTheDivergenceFreeSource) {
+  const std::vector<std::string> base{"boundary.surface_contact=\"unilateral\"", "boundary.wall_clearance=0"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), base.begin(), base.end());
+    return film_step(extra);
+  };
+  const auto eq5 = with({"pressure.source=\"divergence-free\""});
+  const auto kept = with({"pressure.source=\"mixed\"", "boundary.contact_density_relaxation=false"});
+  const auto relaxed = with({"pressure.source=\"mixed\""});
+  const auto& p5 = eq5.particles();
+  ASSERT_GT(eq5.last_report().surface_contacts, middle(eq5).size());
+  Real differs = 0.0;
+  for (std::size_t i = 0; i < p5.size(); ++i) {
+    if (p5.kind[i] != Kind::fluid) continue;
+    EXPECT_EQ(kept.particles().p[i], p5.p[i]) << "particle " << i;
+    EXPECT_EQ(kept.particles().v[i], p5.v[i]) << "particle " << i;
+    differs = std::max(differs, std::abs(relaxed.particles().p[i] - p5.p[i]));
+  }
+  EXPECT_GT(differs, 1e-3 * g * 1000.0 * eq5.settings().dx);
+}

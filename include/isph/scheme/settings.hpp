@@ -150,6 +150,9 @@ struct SchemeSettingsOf {
   /// Unilateral contacts: the fraction of a contact's gap deficit (its distance to the
   /// wall line below dx/2) that the projection is to open in one step.
   Real contact_relaxation = 0.2;
+  /// Unilateral contacts with pressure.source = mixed: whether a contact's row takes the
+  /// density error term too (true) or Eq. 5's divergence-free source alone (false).
+  bool contact_density_relaxation = true;
   ViscousOperator viscous_operator = ViscousOperator::morris;
   ViscousWall viscous_wall = ViscousWall::wall_velocity;
   Real viscous_wall_beta_max = 1.5;  ///< Morris, Fox & Zhu (1997)
