@@ -383,6 +383,12 @@ io::Settings<S> declare() {
                 "step; a step that stops short of viscosity.picard_tolerance counts as a failed solve "
                 "(pressure.max_failed_solves)"},
         &S::max_picard_iterations);
+  k.add({.key = "viscosity.stress_transpose",
+         .doc = "implicit step with a shear-dependent viscosity: add [(grad v)^T - (div v) I] grad eta, the part of "
+                "the stress divergence div(2 eta D) that Eq. 12's div(eta grad v) lacks, from each Picard iterate's "
+                "kernel-corrected gradients (docs/numerics.md); false: div(eta grad v) alone; unused for a "
+                "Newtonian fluid"},
+        &S::stress_transpose);
   k.add({.key = "time.position_update",
          .doc = "position update: the paper's Eq. 7, r += dt (v_new + v_old) / 2, or r += dt v_new (Cummins & Rudman "
                 "1999), stable for low-viscosity fluids where Eq. 7 is not (docs/numerics.md)"},

@@ -8,6 +8,7 @@
 
 #include "isph/core/error.hpp"
 #include "isph/operators/shear_rate.hpp"
+#include "isph/operators/stress_transpose.hpp"
 #include "isph/scheme/simulation.hpp"
 #include "isph/scheme/viscosity.hpp"
 
@@ -24,7 +25,10 @@ constexpr Real min_det = 0.05;
 
 template <int D>
 GeneralizedBackwardEuler<D>::GeneralizedBackwardEuler(rheology::Rheology rheology, const SchemeSettingsOf<D>& s)
-    : rheology_(std::move(rheology)), tolerance_(s.picard_tolerance), max_iterations_(s.max_picard_iterations) {
+    : rheology_(std::move(rheology)),
+      tolerance_(s.picard_tolerance),
+      max_iterations_(s.max_picard_iterations),
+      transpose_(s.stress_transpose) {
   if (!(tolerance_ > 0.0) || !std::isfinite(tolerance_))
     throw std::invalid_argument("viscosity.picard_tolerance must be finite and > 0");
   if (max_iterations_ < 1) throw std::invalid_argument("viscosity.max_picard_iterations must be >= 1");
@@ -47,8 +51,17 @@ void GeneralizedBackwardEuler<D>::start(const Particles<D>& p, const std::vector
 
 template <int D>
 void GeneralizedBackwardEuler<D>::update_viscosity(const ViscousInputs<D>& in, const std::vector<Vec<D>>& v) {
-  ops::shear_rate<D>(in.pairs, v, in.p.m, in.rho_op, in.nl, in.is_fluid, gamma_, in.beta, in.offset, min_det);
+  // The shear rate of ops::shear_rate, from the velocity gradient kept for the transpose term.
   const auto n = static_cast<std::int64_t>(in.p.size());
+  gamma_.resize(in.p.size());
+  grad_v_.resize(in.p.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!in.is_fluid[i]) continue;
+    grad_v_[i] = ops::velocity_gradient<D>(in.pairs, v, in.p.m, in.rho_op, in.nl, static_cast<std::size_t>(i), in.beta,
+                                           in.offset, min_det);
+    gamma_[i] = ops::shear_rate_of<D>(grad_v_[i]);
+  }
   // The first particle whose viscosity is not usable, if any (a minimum: the same for any
   // thread count).
   std::int64_t bad = n;
@@ -66,6 +79,8 @@ void GeneralizedBackwardEuler<D>::update_viscosity(const ViscousInputs<D>& in, c
         << "): the implicit viscous step needs a finite viscosity >= 0 (a power law needs fluid.min_shear_rate > 0)";
     throw DivergenceError(msg.str());
   }
+  if (transpose_)
+    ops::stress_transpose<D>(in.pairs, grad_v_, eta_, in.p.m, in.rho_op, in.nl, in.is_fluid, transpose_acc_, min_det);
 }
 
 template <int D>
@@ -84,8 +99,18 @@ void GeneralizedBackwardEuler<D>::predict(const ViscousInputs<D>& in, Real dt, s
   while (k < max_iterations_ && !(change <= tolerance_)) {
     ++k;
     system_.assemble(in.pairs, eta_, dt, p.v, p.m, in.rho_op, in.nl, in.is_fluid, in.beta, in.offset);
+    // With the transpose term t (stress_transpose.hpp), the right-hand side v^n + dt t / rho of
+    // the last iterate (its eta and its velocity gradient): at the fixed point the step is
+    // backward Euler of div(2 eta D), up to a gradient that the projection takes up. Without
+    // it, v^n itself, as before.
+    if (transpose_) {
+      rhs_.resize(p.size());
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i)
+        rhs_[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * transpose_acc_[i]) : p.v[i];
+    }
     // Each solve starts from the last iterate: near the fixed point it is nearly the answer.
-    const auto res = system_.solve(p.v, v_star, in.s.viscous_solver);
+    const auto res = system_.solve(transpose_ ? rhs_ : p.v, v_star, in.s.viscous_solver);
     report.viscous_iterations += res.iterations;
     report.viscous_residual = res.residual;  // the last solve's: the one v~ comes from
     report.viscous_converged = report.viscous_converged && res.converged;

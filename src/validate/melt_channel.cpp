@@ -132,23 +132,42 @@ CaseResult melt_channel(const CaseOptions& o, const std::string& name, const std
       // The unyielded plug is where the shear stress eta(gamma) gamma stays below tau_y
       // (the regularised model's yield surface, Papanastasiou 1987); the exact one is at
       // tau_y / G, where the linear stress G |y| reaches tau_y. Each half on its own.
-      std::vector<Real> dl, sl, du, su;
-      for (int k = n / 2 - 1; k >= 0; --k) {
-        dl.push_back(0.5 * H - (k + 0.5) * dx);
-        sl.push_back(last.stress[static_cast<std::size_t>(k)]);
-      }
-      for (int k = n / 2; k < n; ++k) {
-        du.push_back((k + 0.5) * dx - 0.5 * H);
-        su.push_back(last.stress[static_cast<std::size_t>(k)]);
-      }
+      // The flow's plug: the stress of the shear rate of the compared profile between
+      // neighbouring rows, |u~_(k+1) - u~_k| / dx at the line between them. The particles'
+      // own eta_i gamma_i (reported) is a kernel average over 2h = 2.6 dx: it sees the
+      // yielded layer's shear from inside the plug and puts the yield surface short of the
+      // flow's (docs/validation-melts.md).
       const Real y0 = slit.plug_half_width();
-      const Real lo = yield_distance(dl, sl, tau_y), hi = yield_distance(du, su, tau_y);
-      res.measures.push_back({tag + "plug half-width (row stress eta gamma = tau_y), largest |y0 - tau_y / G| of the two "
-                                    "halves",
+      auto half = [&](bool lower, bool particles) {
+        std::vector<Real> d, st;
+        if (particles) {
+          for (int k = lower ? n / 2 - 1 : n / 2; lower ? k >= 0 : k < n; k += lower ? -1 : 1) {
+            d.push_back(std::abs((k + 0.5) * dx - 0.5 * H));
+            st.push_back(last.stress[static_cast<std::size_t>(k)]);
+          }
+        } else {
+          // The lines between rows k and k + 1 at y = (k + 1) dx, from the centre outwards.
+          for (int k = lower ? (n - 1) / 2 : n / 2 - 1; lower ? k >= 0 : k + 1 < n; k += lower ? -1 : 1) {
+            const Real rate = std::abs(last.u[static_cast<std::size_t>(k + 1)] - last.u[static_cast<std::size_t>(k)]) / dx;
+            d.push_back(std::abs((k + 1) * dx - 0.5 * H));
+            st.push_back(rh.viscosity(rate, rs.temperature) * rate);
+          }
+        }
+        return yield_distance(d, st, tau_y);
+      };
+      const Real lo = half(true, false), hi = half(false, false);
+      const Real plo = half(true, true), phi = half(false, true);
+      res.measures.push_back({tag + "plug half-width (stress of the profile's shear between rows = tau_y), largest "
+                                    "|y0 - tau_y / G| of the two halves",
                               std::max(std::abs(lo - y0), std::abs(hi - y0)) / dx, 1.0, "dx"});
-      char b[200];
-      std::snprintf(b, sizeof b, "%splug half-width: lower half %.4g m, upper half %.4g m, tau_y / G = %.4g m (dx %.3g m)",
-                    tag.c_str(), lo, hi, y0, dx);
+      res.measures.push_back({tag + "the same from the particles' own stress eta_i gamma_i (row means)",
+                              std::max(std::abs(plo - y0), std::abs(phi - y0)) / dx,
+                              std::numeric_limits<Real>::quiet_NaN(), "dx", false});
+      char b[260];
+      std::snprintf(b, sizeof b,
+                    "%splug half-width: lower half %.4g m, upper half %.4g m (particles' stress: %.4g m, %.4g m), "
+                    "tau_y / G = %.4g m (dx %.3g m)",
+                    tag.c_str(), lo, hi, plo, phi, y0, dx);
       res.notes.emplace_back(b);
     }
     char b[300];

@@ -17,11 +17,12 @@ namespace isph::validate::detail {
 
 namespace {
 
-/// The steady v_theta(r) that the variable-viscosity step tends to: Eq. 12 with 2 eta_ij
-/// (docs/numerics.md) is the SPH form of div(eta grad v), whose theta component for
-/// v = v(r) e_theta is (1/r) (r eta v')' - eta v / r^2, while the stress divergence
-/// div(2 eta D) has in addition grad eta . (grad v)^T = -eta' v / r (zero in a
-/// unidirectional flow, not in a curved one). Conservative central differences on `cells`
+/// The steady v_theta(r) of the variable-viscosity step without its transpose term
+/// (viscosity.stress_transpose = false): Eq. 12 with 2 eta_ij (docs/numerics.md) is the SPH
+/// form of div(eta grad v), whose theta component for v = v(r) e_theta is
+/// (1/r) (r eta v')' - eta v / r^2, while the stress divergence div(2 eta D) has in addition
+/// (grad v)^T grad eta = -eta' v / r (zero in a unidirectional flow, not in a curved one).
+/// The reported distance from it shows the term at work. Conservative central differences on `cells`
 /// intervals, eta = eta(|v' - v/r|) (the true shear rate, as the step evaluates it) taken
 /// by Picard iterations, each a tridiagonal solve (Thomas), until v changes by 1e-12 Omega R1.
 std::vector<Real> laplacian_form_profile(const rheology::Rheology& rh, Real R1, Real R2, Real W1, int cells) {
@@ -136,8 +137,8 @@ CaseResult power_law_couette(const CaseOptions& o) {
                           100.0 * std::abs(tq - M) / std::abs(M), tol(o, 3.0, 6.0), "%"});
   res.measures.push_back({"steady state: change of that mean torque from the tenth before, relative",
                           100.0 * std::abs(tq - tq_prev) / std::abs(M), 0.5, "%"});
-  res.measures.push_back({"the same against the steady omega(r) of div(eta grad v) = 0, the operator of the step "
-                          "(without grad eta . (grad v)^T)",
+  res.measures.push_back({"the same against the steady omega(r) of div(eta grad v) = 0, the step without its "
+                          "transpose term (grad v)^T grad eta",
                           100.0 * l2_laplacian, std::numeric_limits<Real>::quiet_NaN(), "%", false});
   res.convergence_error = l2;
   char b[200];

@@ -5,11 +5,14 @@
 // assembly), the viscosity taken by Picard iterations (docs/numerics.md, "Variable viscosity"):
 //
 //   eta^0 = eta(gamma(v^n)),
-//   (I - dt L[eta^(k-1)]) v~^k = v^n,   eta^k = eta(gamma(v~^k)),   k = 1, 2, ...
+//   (I - dt L[eta^(k-1)]) v~^k = v^n + dt t(v~^(k-1), eta^(k-1)) / rho,
+//   eta^k = eta(gamma(v~^k)),   k = 1, 2, ...   (v~^0 = v^n)
 //
+// with t the transpose term of the stress divergence (operators/stress_transpose.hpp), which
+// L = div(eta grad v) lacks, taken from the last iterate (viscosity.stress_transpose; 0 when off)
 // until max_i |eta^k_i - eta^(k-1)_i| / eta^(k-1)_i <= viscosity.picard_tolerance (or
 // viscosity.max_picard_iterations solves), then v* = v~ + dt F as in the Newtonian step.
-// The fixed point solves the nonlinear backward-Euler step (I - dt L[eta(v~)]) v~ = v^n.
+// The fixed point solves the nonlinear backward-Euler step (I - dt L[eta(v~)]) v~ = v^n + dt t / rho.
 //
 // The stage owns the per-particle viscosity, shear rate and temperature (for_each_field:
 // renumbered with the particles; the first two are written to the frames). None is restart
@@ -77,9 +80,14 @@ class GeneralizedBackwardEuler {
   rheology::Rheology rheology_;
   Real tolerance_;
   int max_iterations_;
+  bool transpose_;  ///< viscosity.stress_transpose: add the transpose term (stress_transpose.hpp)
   ImplicitViscosity<D> system_;
   std::vector<Real> eta_, gamma_, temperature_;
   std::vector<Real> eta_previous_;  ///< eta^(k-1) during the Picard loop
+  // Scratch of one step, recomputed from each iterate (no state between steps).
+  std::vector<Eigen::Matrix<Real, D, D>> grad_v_;  ///< the velocity gradient gamma comes from
+  std::vector<Vec<D>> transpose_acc_;               ///< the transpose term / rho at fluid particles
+  std::vector<Vec<D>> rhs_;                         ///< v^n + dt transpose_acc_
 };
 
 }  // namespace isph

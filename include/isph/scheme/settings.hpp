@@ -175,6 +175,10 @@ struct SchemeSettingsOf {
   /// fraction from one iterate to the next, or after this many solves.
   Real picard_tolerance = 1e-3;
   int max_picard_iterations = 50;
+  /// The same step: add [(grad v)^T - (div v) I] grad eta, the part of div(2 eta D) that the
+  /// Morris form div(eta grad v) lacks (up to a gradient), explicitly from each Picard iterate
+  /// (operators/stress_transpose.hpp). Off: div(eta grad v) alone.
+  bool stress_transpose = true;
   Real max_dt = 1.0;          ///< upper bound on the step [s]
   FrameSettingsOf<D> frame;
   /// Periodic axes of the domain (none by default).
