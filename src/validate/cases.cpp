@@ -20,18 +20,14 @@ const std::vector<ValidationCase>& validation_cases() {
        taylor_green},
       {"power-law-poiseuille", "power-law channel (n = 0.5 and 1.5) driven by a body force: the steady profile",
        power_law_poiseuille},
-      // In development: the plug is narrower than tau_y / G by about two spacings and the profile
-      // misses at the standard spacing (docs/validation.md, "generalized-Newtonian cases").
+      // In development: the flow's plug is narrower than tau_y / G by about two spacings
+      // (docs/validation-melts.md).
       {"bingham-poiseuille",
        "regularised Bingham channel: the steady profile and the plug half-width tau_y / G (run when named)",
        bingham_poiseuille, false},
       {"carreau-poiseuille", "Carreau channel driven by a body force: the steady profile", carreau_poiseuille},
-      // In development: the variable-viscosity operator is div(eta grad v), which lacks the
-      // term grad eta . (grad v)^T of the stress divergence that curved flow has
-      // (docs/validation.md, "generalized-Newtonian cases"), so it runs only when named.
-      {"power-law-couette",
-       "power-law (n = 0.5) Taylor-Couette flow: omega(r) and the torque on the inner cylinder (run when named)",
-       power_law_couette, false},
+      {"power-law-couette", "power-law (n = 0.5) Taylor-Couette flow: omega(r) and the torque on the inner cylinder",
+       power_law_couette},
       // In development: its profile misses at the standard spacing and its slope is resolved by
       // less than one spacing (docs/validation.md, "belt"), so it runs only when named.
       {"belt", "a sliding floor under a shallow free-surface layer: the thin-film slope and profile (run when named)",
