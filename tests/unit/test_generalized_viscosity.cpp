@@ -276,7 +276,7 @@ TEST(GeneralizedViscosity, PicardConvergesForStronglyShearThinningFluids) {
 // With the transpose term (the default) the same channel converges at every step for n = 0.5
 // and 0.3. At n = 0.2 with the floor 1e-8 1/s the centre line's shear rate is the noise of a
 // vanishing gradient and the viscosity there follows the noise of the term's gradients, so the
-// relative criterion is not met (docs/validation-melts.md); not checked.
+// relative criterion is not met (docs/numerics.md, "The transpose term"); not checked.
 TEST(GeneralizedViscosity, PicardConvergesWithTheTransposeTerm) { check_picard({}, {0.5, 0.3}); }
 
 // (e) The viscosity and the shear rate are point data of the frames (of a generalized-
