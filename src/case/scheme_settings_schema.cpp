@@ -286,6 +286,13 @@ io::Settings<S> declare() {
         &S::shifting);
   k.add({.key = "shifting.coefficient", .range = "[0, 10]", .doc = "A in the shifting diffusion D = A h |v| dt"},
         &S::shifting_coefficient);
+  k.add({.key = "shifting.stability_limit",
+         .doc = "bound the shift's D = A h |v| dt by 1 / lambda_max, lambda_max the largest eigenvalue of the "
+                "shift's linearisation on the square lattice of spacing dx (von Neumann): above 2 / lambda_max a "
+                "lattice mode grows through the shift itself, above 1 / lambda_max the shortest ones overshoot; "
+                "D grows with |v| dt / h, so a coefficient that holds the lattice at one spacing tears it at a "
+                "finer one (docs/numerics.md)"},
+        &S::shifting_stability_limit);
   k.add({.key = "shifting.surface",
          .doc = "free-surface particles: not shifted (skip), or shifted along the surface, the component along the "
                 "normal of the kernel sum removed (tangential; Lind et al. 2012; docs/free-surface.md)"},

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
+
+#include "isph/scheme/shifting_stability.hpp"
 
 namespace isph {
 
@@ -11,12 +14,27 @@ template <int D>
 void ParticleShifting<D>::apply(Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
                                 const NeighborList& nl, const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel,
                                 std::vector<Vec<D>>& work) {
-  std::visit([&](const auto& k) { apply_with(k, dt, p, is_fluid, nl, s, work); }, kernel);
+  const Real d_max = s.shifting_stability_limit ? diffusion_limit(kernel, s.dx) : std::numeric_limits<Real>::infinity();
+  std::visit([&](const auto& k) { apply_with(k, dt, d_max, p, is_fluid, nl, s, work); }, kernel);
+}
+
+template <int D>
+Real ParticleShifting<D>::diffusion_limit(const AnyKernel<D>& kernel, Real dx) {
+  const Real h = std::visit([](const auto& k) { return k.h; }, kernel);
+  if (!(limit_ > 0.0 && h == limit_h_ && dx == limit_dx_)) {
+    // 1 / lambda_max rather than the bare stability limit 2 / lambda_max: every lattice
+    // mode then decays without changing sign from pass to pass, while at the limit the
+    // shortest one is only not amplified, and the flow's strain keeps feeding it.
+    limit_ = 1.0 / std::visit([&](const auto& k) { return shifting_lambda_max<D>(k, dx); }, kernel);
+    limit_h_ = h;
+    limit_dx_ = dx;
+  }
+  return limit_;
 }
 
 template <int D>
 template <class K>
-void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Particles<D>& p,
+void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Real d_max, Particles<D>& p,
                                      const std::vector<std::uint8_t>& is_fluid, const NeighborList& nl,
                                      const SchemeSettingsOf<D>& s, std::vector<Vec<D>>& work) {
   const auto n = static_cast<std::int64_t>(p.size());
@@ -64,13 +82,16 @@ void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Particles<D>& p,
         const KernelValue kv = k.eval_branchless(r);
         const Real f = kv.w * inv_w_dx;
         // The tensile correction 1 + 0.2 (W_ij / W(dx))^4 pushes apart pairs that cluster.
-        const Real c = C[e] / s.rho0 * (1.0 + 0.2 * f * f * f * f) * kv.dw / r;
+        static_assert(shifting_tensile_power == 4, "the power is written out below");
+        const Real c = C[e] / s.rho0 * (1.0 + shifting_tensile_coefficient * f * f * f * f) * kv.dw / r;
         C[e] = r > 0.0 ? c : 0.0;
       }
       Vec<D> grad_c = Vec<D>::Zero();
       for (std::int64_t e = 0; e < len; ++e)
         for (int d = 0; d < D; ++d) grad_c[d] += C[e] * R[D * e + d];
-      Vec<D> dx = -(s.shifting_coefficient * h * p.v[i].norm() * dt) * grad_c;
+      // D = A h |v| dt (Lind et al. 2012), bounded by the shift's own stability limit
+      // where shifting.stability_limit asks for it (d_max infinite otherwise).
+      Vec<D> dx = -std::min(s.shifting_coefficient * h * p.v[i].norm() * dt, d_max) * grad_c;
       if (tangential && p.free_surface[i]) {
         // Lind et al. (2012) at the free surface: the shift loses its component along the
         // normal n, taken from the gradient of the plain kernel sum (without the tensile

@@ -140,6 +140,9 @@ struct SchemeSettingsOf {
   /// Particle shifting (Lind et al. 2012): off in the paper's scheme.
   bool shifting = false;
   Real shifting_coefficient = 2.0;  ///< A in D = A h |v| dt
+  /// D = A h |v| dt at most 1 / lambda_max, the shift's own stability limit on the lattice
+  /// (shifting_stability.hpp): off by default, which keeps every case's figures.
+  bool shifting_stability_limit = false;
   SurfaceShifting shifting_surface = SurfaceShifting::skip;
   /// Closest approach of a fluid particle to a wall line, in dx (0: no safeguard).
   Real wall_clearance = 0.25;

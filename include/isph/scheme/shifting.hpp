@@ -2,7 +2,8 @@
 // Particle shifting (Lind et al. 2012), not part of the paper's scheme: each interior
 // fluid particle moves by -D grad C, D = A h |v| dt, with C the kernel sum and its
 // tensile correction; particles on the free surface are not shifted, or with
-// shifting.surface = "tangential" shifted along the surface (SurfaceShifting).
+// shifting.surface = "tangential" shifted along the surface (SurfaceShifting). With
+// shifting.stability_limit, D is at most 1 / lambda_max (shifting_stability.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -20,12 +21,17 @@ class ParticleShifting {
   /// step's (the displacements go there first, so every particle sees one configuration).
   void apply(Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid, const NeighborList& nl,
              const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel, std::vector<Vec<D>>& work);
+  /// The bound that shifting.stability_limit puts on D = A h |v| dt [m^2].
+  [[nodiscard]] Real stability_bound(const AnyKernel<D>& kernel, Real dx) { return diffusion_limit(kernel, dx); }
 
  private:
   template <class K>
-  void apply_with(const K& kernel, Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
+  void apply_with(const K& kernel, Real dt, Real d_max, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
                   const NeighborList& nl, const SchemeSettingsOf<D>& s, std::vector<Vec<D>>& work);
+  /// 1 / lambda_max for the kernel's h and the spacing it was computed for (0: not yet).
+  [[nodiscard]] Real diffusion_limit(const AnyKernel<D>& kernel, Real dx);
   std::vector<std::vector<Real>> scratch_;  ///< per-thread rows of separations and kernel terms
+  Real limit_h_ = 0.0, limit_dx_ = 0.0, limit_ = 0.0;
 };
 
 }  // namespace isph
