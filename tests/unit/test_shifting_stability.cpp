@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Geometry>
+
 #include "isph/scheme/shifting_stability.hpp"
 #include "isph/scheme/simulation.hpp"
 
@@ -34,7 +36,8 @@ SchemeSettingsOf<2> periodic_settings(bool limit) {
   return s;
 }
 
-// The lattice displaced by eps e cos(q . x), every particle moving at 1 m/s (so that
+// The lattice displaced by eps e cos(q . (x - x_00)) (the phase from the first site, so
+// that q = pi/dx does not fall on the zeros of the cosine), every particle moving at 1 m/s (so that
 // D = A h dt); `passes` shifting passes with the step dt. Returns the mode's amplitude
 // after them (the displacement from the sites projected on e cos(q . x)).
 Real mode_after(const Vec2& q, const Vec2& e, Real eps, Real dt, int passes, bool limit) {
@@ -42,7 +45,7 @@ Real mode_after(const Vec2& q, const Vec2& e, Real eps, Real dt, int passes, boo
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const Vec2 x0 = site(i, j);
-      p.add(x0 + eps * std::cos(q.dot(x0)) * e, Vec2(1.0, 0.0), 1000.0 * dx * dx, 1000.0, Kind::fluid);
+      p.add(x0 + eps * std::cos(q.dot(x0 - site(0, 0))) * e, Vec2(1.0, 0.0), 1000.0 * dx * dx, 1000.0, Kind::fluid);
     }
   const auto s = periodic_settings(limit);
   Simulation<2> sim(p, {}, s);
@@ -55,7 +58,7 @@ Real mode_after(const Vec2& q, const Vec2& e, Real eps, Real dt, int passes, boo
     for (int j = 0; j < n; ++j) {
       const Vec2 x0 = site(i, j);
       const Vec2 d = s.periodic.nearest(sim.particles().x[static_cast<std::size_t>(i * n + j)] - x0);
-      const Real c = std::cos(q.dot(x0));
+      const Real c = std::cos(q.dot(x0 - site(0, 0)));
       a += c * d.dot(e);
       norm += c * c;
     }
@@ -103,6 +106,21 @@ TEST(ShiftingStability, TheLimitHoldsAModeThatTheUnboundedShiftAmplifies) {
   EXPECT_GT(std::abs(unbounded), std::pow(1.8, passes));
   EXPECT_NEAR(bounded, std::pow(1.0 - l / lmax, passes), 1e-3);
   EXPECT_LT(std::abs(bounded), 0.01);
+}
+
+// The closed-form eigenvalue against matrices built from known eigenvalues.
+TEST(ShiftingStability, LargestEigenvalueOfASymmetricMatrix) {
+  const Real c = std::cos(0.7), sn = std::sin(0.7);
+  Eigen::Matrix2d r2;
+  r2 << c, -sn, sn, c;
+  const Eigen::Matrix2d a2 = r2 * Eigen::Vector2d(-1.5, 0.25).asDiagonal() * r2.transpose();
+  EXPECT_NEAR(largest_symmetric_eigenvalue<2>(a2), 0.25, 1e-12);
+  const Eigen::Matrix3d r3 = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(1.1, Eigen::Vector3d(1.0, 2.0, -0.5).normalized()))
+                                 .toRotationMatrix();
+  const Eigen::Matrix3d a3 = r3 * Eigen::Vector3d(-4.0, 3.0, 2.5).asDiagonal() * r3.transpose();
+  EXPECT_NEAR(largest_symmetric_eigenvalue<3>(a3), 3.0, 1e-12);
+  EXPECT_NEAR(largest_symmetric_eigenvalue<3>(Eigen::Matrix3d(2.0 * Eigen::Matrix3d::Identity())), 2.0, 1e-15);
 }
 
 }  // namespace

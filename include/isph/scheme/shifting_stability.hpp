@@ -12,10 +12,8 @@
 // |v| dt / h, so a coefficient A that holds the lattice at one spacing and step can tear it
 // at a finer one (docs/validation.md, taylor-green).
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "isph/core/types.hpp"
 
@@ -61,15 +59,33 @@ Eigen::Matrix<Real, D, D> shifting_mode_matrix(const K& kernel, Real dx, const V
   return m;
 }
 
+/// The largest eigenvalue of a symmetric 2x2 or 3x3 matrix, in closed form (the 3x3 one
+/// by Smith's trigonometric solution of the characteristic cubic, Comm. ACM 4, 1961).
+template <int D>
+Real largest_symmetric_eigenvalue(const Eigen::Matrix<Real, D, D>& a) {
+  if constexpr (D == 1) {
+    return a(0, 0);
+  } else if constexpr (D == 2) {
+    const Real half = 0.5 * (a(0, 0) - a(1, 1));
+    return 0.5 * (a(0, 0) + a(1, 1)) + std::sqrt(half * half + a(0, 1) * a(0, 1));
+  } else {
+    const Real off = a(0, 1) * a(0, 1) + a(0, 2) * a(0, 2) + a(1, 2) * a(1, 2);
+    const Real q = a.trace() / 3.0;
+    const Real d0 = a(0, 0) - q, d1 = a(1, 1) - q, d2 = a(2, 2) - q;
+    const Real p = std::sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * off) / 6.0);
+    if (!(p > 0.0)) return q;
+    const Real b00 = d0 / p, b11 = d1 / p, b22 = d2 / p, b01 = a(0, 1) / p, b02 = a(0, 2) / p, b12 = a(1, 2) / p;
+    const Real det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) + b02 * (b01 * b12 - b11 * b02);
+    const Real phi = std::acos(std::clamp(0.5 * det, -1.0, 1.0)) / 3.0;
+    return q + 2.0 * p * std::cos(phi);
+  }
+}
+
 /// The largest eigenvalue of M(q) over q in [0, pi/dx]^D (the rest of the zone by the
 /// lattice's symmetry): a grid, then a pattern search from its best point.
 template <int D, class K>
 Real shifting_lambda_max(const K& kernel, Real dx) {
-  auto lambda = [&](const Vec<D>& q) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Real, D, D>> es(shifting_mode_matrix<D>(kernel, dx, q),
-                                                                Eigen::EigenvaluesOnly);
-    return es.eigenvalues().maxCoeff();
-  };
+  auto lambda = [&](const Vec<D>& q) { return largest_symmetric_eigenvalue<D>(shifting_mode_matrix<D>(kernel, dx, q)); };
   const int grid = D == 2 ? 32 : 12;
   const Real qmax = pi / dx;
   Vec<D> best = Vec<D>::Zero();
