@@ -89,8 +89,15 @@ const std::vector<Recorded>& table() {
       {"dam-break", {"pressure.solver=cg", "pressure.preconditioner=amg"}, 500, 250,
        {{250, 0xc33a0f531925a6abull}, {500, 0xd843378da9ee1a7cull}}},
       {"poiseuille", {}, 1000, 500, {{500, 0x568758e6b0056e88ull}, {1000, 0xe33b840aae11fa27ull}}},
-      {"spin-up", {}, 1000, 500, {{500, 0x9276c69a3dac009dull}, {1000, 0x962e8e195c36b79aull}}},
-      {"taylor-green", {}, 500, 250, {{250, 0x1cff81ae614c7785ull}, {500, 0x3fd44d2cde7b9028ull}}},
+      // spin-up with the zero-mean pressure and taylor-green without the shift's stability
+      // limit, as their case files had them when the table was recorded.
+      {"spin-up", {"pressure.closed_domain=mean"}, 1000, 500,
+       {{500, 0x9276c69a3dac009dull}, {1000, 0x962e8e195c36b79aull}}},
+      {"taylor-green", {"shifting.stability_limit=false"}, 500, 250,
+       {{250, 0x1cff81ae614c7785ull}, {500, 0x3fd44d2cde7b9028ull}}},
+      // The two as their case files now run them (recorded when those became their defaults).
+      {"spin-up", {}, 1000, 500, {{500, 0xdb2c79d83613badcull}, {1000, 0x04e02d33fe9d9e3eull}}},
+      {"taylor-green", {}, 500, 250, {{250, 0x9c986181eb8f15abull}, {500, 0x28b9ae4eb6d83fb5ull}}},
       {"hydrostatic", {}, 1000, 500, {{500, 0xa8766a2f1eb4a016ull}, {1000, 0xe3902d42ce79d8a0ull}}},
       // The paper's case as its case file now runs it: unilateral wall contacts, no
       // safeguard, the mixed source (recorded when that became the case's default).
