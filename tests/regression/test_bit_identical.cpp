@@ -130,6 +130,6 @@ TEST_P(BitIdentical, StateHashesMatchTheRecordedOnes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, BitIdentical, ::testing::Range<std::size_t>(0, 12));
+INSTANTIATE_TEST_SUITE_P(Cases, BitIdentical, ::testing::Range<std::size_t>(0, table().size()));
 
 }  // namespace
