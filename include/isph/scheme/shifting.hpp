@@ -21,8 +21,6 @@ class ParticleShifting {
   /// step's (the displacements go there first, so every particle sees one configuration).
   void apply(Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid, const NeighborList& nl,
              const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel, std::vector<Vec<D>>& work);
-  /// The bound that shifting.stability_limit puts on D = A h |v| dt [m^2].
-  [[nodiscard]] Real stability_bound(const AnyKernel<D>& kernel, Real dx) { return diffusion_limit(kernel, dx); }
 
  private:
   template <class K>
