@@ -2,8 +2,10 @@
 // walls at rest (cases/belt/README.md). Far from the ends the flow is the thin-film
 // (lubrication) solution with zero net flux: mu u'' = dp/dx = rho g dh/dx with u(0) = U,
 // u'(h) = 0 and the integral of u over the depth zero gives
-//   u(y) = U (1 - 3 eta + 3/2 eta^2), eta = y / h,   dh/dx = 3 mu U / (rho g h^2).
+//   u(y) = U (1 - 3 eta + 3/2 eta^2), eta = y / h,   dh/dx = 3 mu U / (rho g h^2),
+// so that d(h^3)/dx = 9 mu U / (rho g) over the whole film.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -15,12 +17,14 @@ namespace isph::validate::detail {
 
 namespace {
 
+constexpr Real nan_v = std::numeric_limits<Real>::quiet_NaN();
+
 /// The thin-film profile u / U at eta = y / h.
 Real film_profile(Real eta) { return 1.0 - 3.0 * eta + 1.5 * eta * eta; }
 
 /// The least-squares line y = a + b (x - xc) through the points whose y is a number.
 struct Line {
-  Real a = std::numeric_limits<Real>::quiet_NaN(), b = std::numeric_limits<Real>::quiet_NaN();
+  Real a = nan_v, b = nan_v;
   int used = 0;
 };
 Line fit_line(const std::vector<Real>& x, const std::vector<Real>& y, Real xc) {
@@ -43,13 +47,56 @@ Line fit_line(const std::vector<Real>& x, const std::vector<Real>& y, Real xc) {
   return l;
 }
 
-/// What one window of the run accumulates: the fitted slopes and mid-length depths, the
-/// particles' velocity errors against the film profile, the flux, the probe profile.
+/// The least-squares plane f = a + b (x - xc) + c y: the normal equations accumulated
+/// point by point, solved by Cramer's rule (NaN where the points do not span a plane).
+struct PlaneFit {
+  std::array<Real, 6> m{};  // the symmetric 3x3 matrix: 11, 12, 13, 22, 23, 33
+  std::array<Real, 3> r{};
+  void add(Real d, Real y, Real f) {
+    m[0] += 1.0, m[1] += d, m[2] += y, m[3] += d * d, m[4] += d * y, m[5] += y * y;
+    r[0] += f, r[1] += d * f, r[2] += y * f;
+  }
+  /// The coefficients b (along x) and c (along y).
+  [[nodiscard]] std::array<Real, 2> slopes() const {
+    const Real a11 = m[0], a12 = m[1], a13 = m[2], a22 = m[3], a23 = m[4], a33 = m[5];
+    const Real det = a11 * (a22 * a33 - a23 * a23) - a12 * (a12 * a33 - a23 * a13) + a13 * (a12 * a23 - a22 * a13);
+    if (!(std::abs(det) > 0.0) || m[0] < 4.0) return {nan_v, nan_v};
+    const Real b = (a11 * (r[1] * a33 - a23 * r[2]) - r[0] * (a12 * a33 - a23 * a13) + a13 * (a12 * r[2] - r[1] * a13)) / det;
+    const Real c = (a11 * (a22 * r[2] - r[1] * a23) - a12 * (a12 * r[2] - r[1] * a13) + r[0] * (a12 * a23 - a22 * a13)) / det;
+    return {b, c};
+  }
+};
+
+/// The thin-film surface h(x) = cbrt(hm^3 + 9 mu U (x - xc) / (rho g)) whose mean over the
+/// points xs is `mean`: the film through the measured surface, to which the measured
+/// slopes are compared with the same fit (so that the surface's curvature over the middle
+/// third, h^2 dh/dx being constant and not dh/dx, is in the reference and not the error).
+struct Film {
+  Real k9 = 0.0, xc = 0.0, hm = nan_v;  // k9 = 9 mu U / (rho g)
+  [[nodiscard]] Real depth(Real x) const { return std::cbrt(hm * hm * hm + k9 * (x - xc)); }
+};
+Film film_through(Real k9, Real xc, const std::vector<Real>& xs, Real mean) {
+  Film f{k9, xc, mean};
+  if (std::isnan(mean) || xs.empty()) return f;
+  // The mean of a nearly linear h(x) is close to h(xc): a few fixed-point steps converge.
+  for (int it = 0; it < 8; ++it) {
+    Real s = 0.0;
+    for (Real x : xs) s += f.depth(x);
+    f.hm += mean - s / static_cast<Real>(xs.size());
+  }
+  return f;
+}
+
+/// What one window of the run accumulates (sums over its samples): the slopes of the two
+/// measures and of their references, the mid-length depths, the particles' velocity
+/// errors against the film profile, the flux, the probe profile.
 struct Window {
-  int samples = 0;
-  Real slope = 0.0, depth = 0.0;   // sums over the samples
-  Real e2 = 0.0, count = 0.0;      // sum of (u_i/U - f(eta_i))^2 over particles and samples
-  Real flux = 0.0;                 // sum over the samples of the mean flux over the middle third
+  int samples = 0, p_samples = 0;
+  Real slope = 0.0, slope_ref = 0.0, depth = 0.0;  // the kernel-sum surface's line fit
+  Real p_slope = 0.0, p_ref = 0.0, p_vertical = 0.0;  // the pressure's plane fit, over rho g
+  Real mass_depth = 0.0;                             // fluid volume over the middle third / (L/3)
+  Real e2 = 0.0, count = 0.0;  // sum of (u_i/U - f(eta_i))^2 over particles and samples
+  Real flux = 0.0;             // sum over the samples of the mean flux over the middle third
   std::vector<Real> probe_u, bin_u, bin_n;
 };
 
@@ -76,9 +123,11 @@ CaseResult belt(const CaseOptions& o) {
   const int columns = static_cast<int>(std::lround(L / dx));
   const Real x_lo = L / 3.0, x_hi = 2.0 * L / 3.0, xc = 0.5 * L;  // the middle third
   const Real slope_exact_h = 3.0 * mu * U / (rho * g);            // dh/dx times h^2
+  const Real k9 = 3.0 * slope_exact_h;                            // d(h^3)/dx
 
   // The surface lines: one per spacing across the middle third, each sampled every dx/10
-  // over +-6 dx about the filled depth (the surface there stays within a few spacings of it).
+  // over +-8 dx about the filled depth (the film's surface there stays within a few
+  // spacings of it).
   std::vector<Real> line_x;
   const int n_lines = std::max(4, static_cast<int>(std::lround((x_hi - x_lo) / dx)));
   for (int k = 0; k < n_lines; ++k) line_x.push_back(x_lo + (k + 0.5) * (x_hi - x_lo) / n_lines);
@@ -93,34 +142,64 @@ CaseResult belt(const CaseOptions& o) {
     w->bin_u.assign(static_cast<std::size_t>(rows), 0.0);
     w->bin_n.assign(static_cast<std::size_t>(rows), 0.0);
   }
-  std::vector<Real> ts, slopes;
+  std::vector<Real> ts, slopes, p_slopes;  // both slopes over their references, per sample
   int lost_lines = 0;
   Real next_sample = 0.0;
   auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
     if (sim.time() < next_sample - 1e-12) return;
-    // Before the windows the slope alone, less often, for the plot of its approach.
+    // Before the windows the slopes alone, less often, for the plot of their approach.
     const bool early = sim.time() < t_a;
     next_sample = sim.time() + (early ? 4.0 * sample_dt : sample_dt);
     Window& w = sim.time() < t_b ? wa : wb;
     std::vector<Real> ys;
     for (Real x : line_x) {
-      const Vec2 c = surface_crossing(sim, {x, h - 6.0 * dx}, {x, h + 6.0 * dx}, 121);
+      const Vec2 c = surface_crossing(sim, {x, h - 8.0 * dx}, {x, h + 8.0 * dx}, 161);
       ys.push_back(c.y());
       if (std::isnan(c.y())) ++lost_lines;
     }
     const Line s = fit_line(line_x, ys, xc);
     if (std::isnan(s.b)) return;
+    const Film film = film_through(k9, xc, line_x, s.a);
+    const Real s_ref = fit_line(line_x, [&] {
+                         std::vector<Real> f;
+                         for (Real x : line_x) f.push_back(film.depth(x));
+                         return f;
+                       }(), xc).b;
+    auto depth_at = [&](Real x) { return s.a + s.b * (x - xc); };
+    // The pressure's slope: in the film the pressure is hydrostatic across the depth,
+    // p = rho g (h(x) - y), so dp/dx = rho g dh/dx. A plane a + b (x - xc) + c y fitted to
+    // the fluid particles of the middle third in the lower half of the local depth (not on
+    // the free surface), and the same fit of the film's rho g (h_film(x) - y) at the same
+    // particles as the reference. In the lower half the rows of particles at the surface
+    // are not seen: the pressure field is harmonic to leading order, and a surface step
+    // repeating every dx / (dh/dx) along x decays like exp(-2 pi (dh/dx) depth / dx).
+    const auto& P = sim.particles();
+    PlaneFit pf, pr;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (P.kind[i] != Kind::fluid || P.free_surface[i] || P.x[i].x() < x_lo || P.x[i].x() > x_hi) continue;
+      if (P.x[i].y() > 0.5 * depth_at(P.x[i].x())) continue;
+      const Real d = P.x[i].x() - xc, y = P.x[i].y();
+      pf.add(d, y, P.p[i] / (rho * g));
+      pr.add(d, y, film.depth(P.x[i].x()) - y);
+    }
+    const auto bp = pf.slopes(), br = pr.slopes();
     ts.push_back(sim.time());
-    slopes.push_back(s.b);
+    slopes.push_back(s.b / s_ref);
+    p_slopes.push_back(bp[0] / br[0]);
     if (early) return;
     ++w.samples;
     w.slope += s.b;
+    w.slope_ref += s_ref;
     w.depth += s.a;
-    auto depth_at = [&](Real x) { return s.a + s.b * (x - xc); };
+    if (!std::isnan(bp[0]) && !std::isnan(br[0])) {
+      ++w.p_samples;
+      w.p_slope += bp[0];
+      w.p_ref += br[0];
+      w.p_vertical += bp[1];
+    }
     // The fluid particles of the middle third at their own eta: the profile error and the
     // mean flux, sum V_i u_i / (L/3) with the particles' volumes m_i / rho0.
-    const auto& P = sim.particles();
-    Real q = 0.0;
+    Real q = 0.0, vol = 0.0;
     for (std::size_t i = 0; i < P.size(); ++i) {
       if (P.kind[i] != Kind::fluid || P.x[i].x() < x_lo || P.x[i].x() > x_hi) continue;
       const Real eta = P.x[i].y() / depth_at(P.x[i].x());
@@ -128,11 +207,13 @@ CaseResult belt(const CaseOptions& o) {
       w.e2 += e * e;
       w.count += 1.0;
       q += P.m[i] / sim.settings().rho0 * P.v[i].x();
+      vol += P.m[i] / sim.settings().rho0;
       const auto bin = std::clamp(static_cast<int>(std::floor(eta * rows)), 0, rows - 1);
       w.bin_u[static_cast<std::size_t>(bin)] += P.v[i].x() / U;
       w.bin_n[static_cast<std::size_t>(bin)] += 1.0;
     }
     w.flux += q / (x_hi - x_lo);
+    w.mass_depth += vol / (x_hi - x_lo);
     std::vector<Vec2> pts;
     for (int j = 0; j < n_vert; ++j) {
       const Real x = x_lo + (x_hi - x_lo) * j / (n_vert - 1);
@@ -147,7 +228,7 @@ CaseResult belt(const CaseOptions& o) {
   auto at_end = [&](const Simulation<2>& sim) {
     for (int k = 0; k < columns; ++k) {
       const Real x = (k + 0.5) * dx;
-      const Vec2 c = surface_crossing(sim, {x, 0.5 * h}, {x, 2.0 * h}, 301);
+      const Vec2 c = surface_crossing(sim, {x, 0.25 * h}, {x, 2.0 * h}, 351);
       sx.push_back(x);
       sy.push_back(c.y());
     }
@@ -155,25 +236,30 @@ CaseResult belt(const CaseOptions& o) {
   const auto r = run_builtin("belt", {"discretisation.spacing=" + num(dx_case)}, end, o, on_step, at_end);
   fill_common(res, r);
 
-  const Real nan = std::numeric_limits<Real>::quiet_NaN();
   const bool ended = wa.samples > 0 && wb.samples > 0;
-  auto slope_of = [&](const Window& w) { return ended ? w.slope / w.samples : nan; };
-  auto depth_of = [&](const Window& w) { return ended ? w.depth / w.samples : nan; };
-  auto profile_of = [&](const Window& w) { return ended && w.count > 0.0 ? std::sqrt(w.e2 / w.count) : nan; };
-  const Real hb = depth_of(wb);
-  const Real exact = slope_exact_h / (hb * hb);
-  const Real e_slope = std::abs(slope_of(wb) - exact) / exact;
-  const Real e_steady = std::abs(slope_of(wb) - slope_of(wa)) / exact;
+  const bool p_ended = wa.p_samples > 0 && wb.p_samples > 0;
+  auto mean = [](Real sum, int n, bool ok) { return ok ? sum / n : nan_v; };
+  const Real hb = mean(wb.depth, wb.samples, ended);
+  // The pressure's slope (the acceptance) and the surface's, each against its film fit.
+  const Real p_b = mean(wb.p_slope, wb.p_samples, p_ended), p_a = mean(wa.p_slope, wa.p_samples, p_ended);
+  const Real p_ref = mean(wb.p_ref, wb.p_samples, p_ended);
+  const Real e_p_slope = std::abs(p_b - p_ref) / p_ref;
+  const Real e_p_steady = std::abs(p_b - p_a) / p_ref;
+  const Real s_b = mean(wb.slope, wb.samples, ended), s_a = mean(wa.slope, wa.samples, ended);
+  const Real s_ref = mean(wb.slope_ref, wb.samples, ended);
+  const Real e_s_slope = std::abs(s_b - s_ref) / s_ref;
+  const Real e_s_steady = std::abs(s_b - s_a) / s_ref;
+  auto profile_of = [&](const Window& w) { return ended && w.count > 0.0 ? std::sqrt(w.e2 / w.count) : nan_v; };
   const Real e_profile = profile_of(wb);
-  const Real e_flux = ended ? std::abs(wb.flux / wb.samples) / (U * h) : nan;
-  Real e_probe = ended ? 0.0 : nan;
+  const Real e_flux = ended ? std::abs(wb.flux / wb.samples) / (U * h) : nan_v;
+  Real e_probe = ended ? 0.0 : nan_v;
   for (int m = 0; ended && m < n_eta; ++m) {
     const Real d = wb.probe_u[static_cast<std::size_t>(m)] / wb.samples - film_profile((m + 0.5) / n_eta);
     e_probe += d * d / n_eta;
   }
   e_probe = std::sqrt(e_probe);
   // The particles' mean profile, in rows of eta: the probes' figure without the interpolant.
-  Real e_rows = ended ? 0.0 : nan;
+  Real e_rows = ended ? 0.0 : nan_v;
   int n_rows = 0;
   for (int k = 0; ended && k < rows; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -182,31 +268,45 @@ CaseResult belt(const CaseOptions& o) {
     e_rows += d * d;
     ++n_rows;
   }
-  e_rows = n_rows > 0 ? std::sqrt(e_rows / n_rows) : nan;
+  e_rows = n_rows > 0 ? std::sqrt(e_rows / n_rows) : nan_v;
 
-  res.measures.push_back({"surface slope in the middle third (kernel sum 1/2, line fit, time mean over the last quarter) "
-                          "against 3 mu U / (rho g h^2) at its mid-length depth: relative error",
-                          100.0 * e_slope, tol(o, 3.0, 10.0), "%"});
+  res.measures.push_back({"surface slope in the middle third from the pressure: dp/dx / (rho g) of a plane fitted to p "
+                          "over the fluid particles of the lower half of the depth (time mean over the last quarter) "
+                          "against the same fit of the thin film through the measured surface: relative error",
+                          100.0 * e_p_slope, tol(o, 3.0, 10.0), "%"});
   res.measures.push_back({"velocity profile in the middle third, probes at eta = (m + 1/2)/20 on 11 verticals, mean over "
                           "them and the last quarter: L2 error / U",
                           100.0 * e_probe, tol(o, 2.0, 4.0), "%"});
   res.measures.push_back({"net flux through the middle third (time mean over the last quarter) / (U h)", 100.0 * e_flux,
                           1.0, "%"});
-  res.measures.push_back({"steady state: change of the mean slope from the quarter before / exact slope",
-                          100.0 * e_steady, 1.0, "%"});
-  res.convergence_error = e_slope;
+  res.measures.push_back({"steady state: change of the mean pressure slope from the quarter before / film slope",
+                          100.0 * e_p_steady, 1.0, "%"});
+  res.measures.push_back({"surface slope in the middle third from the kernel-sum surface (1/2, line fit, time mean over "
+                          "the last quarter) against the same fit of the thin film: relative error",
+                          100.0 * e_s_slope, nan_v, "%", false});
+  res.measures.push_back({"steady state of the kernel-sum surface's slope: change of its mean from the quarter before / "
+                          "film slope",
+                          100.0 * e_s_steady, nan_v, "%", false});
+  res.convergence_error = e_p_slope;
 
-  char b[400];
+  char b[480];
   const Real nu = mu / rho;
-  std::snprintf(b, sizeof b, "Re = U h / nu = %.3g, Fr = U / sqrt(g h) = %.3g, slope x L / h = %.3g, "
-                "viscous times h^2/nu run: %.3g, wave transits L / sqrt(g h): %.3g",
-                U * h / nu, U / std::sqrt(g * h), slope_exact_h / (h * h) * L / h, end * nu / (h * h),
-                end * std::sqrt(g * h) / L);
+  const Real S = slope_exact_h / (h * h);
+  std::snprintf(b, sizeof b,
+                "Re = U h / nu = %.3g, Fr = U / sqrt(g h) = %.3g, slope S = 3 mu U / (rho g h^2) = %.3g, Re S = %.3g, "
+                "S^2 = %.3g, rise over the middle third S L / 3 = %.3g dx, viscous times h^2/nu run: %.3g",
+                U * h / nu, U / std::sqrt(g * h), S, U * h / nu * S, S * S, S * L / 3.0 / dx, end * nu / (h * h));
   res.notes.emplace_back(b);
   std::snprintf(b, sizeof b,
-                "mid-length depth (kernel sum 1/2) %.5g m against %.5g m filled; slope %.5g (last quarter), %.5g "
-                "(quarter before), exact %.5g; %d + %d samples",
-                hb, h, slope_of(wb), slope_of(wa), exact, wa.samples, wb.samples);
+                "mid-length depth (kernel sum 1/2) %.5g m, volume of the middle third's fluid / (L/3) %.5g m, filled "
+                "%.5g m; pressure's vertical gradient / (rho g) %.4g (hydrostatic: -1); %d + %d samples",
+                hb, mean(wb.mass_depth, wb.samples, ended), h, mean(wb.p_vertical, wb.p_samples, p_ended), wa.samples,
+                wb.samples);
+  res.notes.emplace_back(b);
+  std::snprintf(b, sizeof b,
+                "slopes (last quarter, quarter before, film): pressure %.5g, %.5g, %.5g; kernel-sum surface %.5g, "
+                "%.5g, %.5g",
+                p_b, p_a, p_ref, s_b, s_a, s_ref);
   res.notes.emplace_back(b);
   std::snprintf(b, sizeof b,
                 "profile L2 error / U: the particles' mean in rows of eta %.3g %%; every particle at its own eta "
@@ -217,18 +317,21 @@ CaseResult belt(const CaseOptions& o) {
 
   res.panels.push_back({"free surface at the end", "x [m]", "y [m]", false});
   res.panels.push_back({"u(y) in the middle third (mean of the last quarter)", "u / U", "eta = y / h", false});
-  res.panels.push_back({"surface slope in the middle third", "t [s]", "slope / (3 mu U / (rho g h^2))", false});
+  res.panels.push_back({"surface slope in the middle third", "t [s]", "slope / thin film's", false});
   write(o, res, "surface.csv", sx, sy, "SPH, kernel sum 1/2", "markers", 0);
   if (ended) {
     // The thin-film surface over the whole length, d(h^3)/dx = 9 mu U / (rho g), through
-    // the measured mid-length depth.
+    // the measured mean depth of the middle third.
+    const Film film = film_through(k9, xc, line_x, hb);
     std::vector<Real> ex, ey;
     for (int k = 0; k <= 100; ++k) {
       const Real x = L * k / 100.0;
+      const Real h3 = film.hm * film.hm * film.hm + k9 * (x - xc);
+      if (!(h3 > 0.0)) continue;
       ex.push_back(x);
-      ey.push_back(std::cbrt(hb * hb * hb + 3.0 * slope_exact_h * (x - xc)));
+      ey.push_back(std::cbrt(h3));
     }
-    write(o, res, "surface_film.csv", ex, ey, "thin film through the mid-length depth", "line", 0);
+    write(o, res, "surface_film.csv", ex, ey, "thin film through the middle third's mean depth", "line", 0);
     std::vector<Real> bu, be, pu, pe, fu, fe;
     for (int k = 0; k < rows; ++k)
       if (wb.bin_n[static_cast<std::size_t>(k)] > 0.0) {
@@ -246,9 +349,8 @@ CaseResult belt(const CaseOptions& o) {
     write(o, res, "profile_particles.csv", bu, be, "SPH, fluid particles in rows of eta", "markers", 1);
     write(o, res, "profile_probes.csv", pu, pe, "SPH, probes", "markers", 1);
     write(o, res, "profile_film.csv", fu, fe, "1 - 3 eta + 1.5 eta^2", "line", 1);
-    std::vector<Real> rel;
-    for (Real s : slopes) rel.push_back(s / exact);
-    write(o, res, "slope.csv", ts, rel, "SPH, line fit", "line", 2);
+    write(o, res, "slope_pressure.csv", ts, p_slopes, "SPH, pressure (plane fit)", "line", 2);
+    write(o, res, "slope.csv", ts, slopes, "SPH, kernel-sum surface (line fit)", "line", 2);
     write(o, res, "slope_exact.csv", {0.0, end}, {1.0, 1.0}, "thin film", "line", 2);
   }
   return res;
