@@ -143,29 +143,19 @@ CaseResult belt(const CaseOptions& o) {
     w->bin_n.assign(static_cast<std::size_t>(rows), 0.0);
   }
   std::vector<Real> ts, slopes, p_slopes;  // both slopes over their references, per sample
+  std::vector<Real> depth_ks, depth_vol;  // the middle third's mean depth: kernel-sum surface, fluid volume
   int lost_lines = 0;
   Real next_sample = 0.0;
-  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
-    if (sim.time() < next_sample - 1e-12) return;
-    // Before the windows the slopes alone, less often, for the plot of their approach.
-    const bool early = sim.time() < t_a;
-    next_sample = sim.time() + (early ? 4.0 * sample_dt : sample_dt);
-    Window& w = sim.time() < t_b ? wa : wb;
-    std::vector<Real> ys;
-    for (Real x : line_x) {
-      const Vec2 c = surface_crossing(sim, {x, h - 8.0 * dx}, {x, h + 8.0 * dx}, 161);
-      ys.push_back(c.y());
-      if (std::isnan(c.y())) ++lost_lines;
-    }
-    const Line s = fit_line(line_x, ys, xc);
-    if (std::isnan(s.b)) return;
-    const Film film = film_through(k9, xc, line_x, s.a);
-    const Real s_ref = fit_line(line_x, [&] {
-                         std::vector<Real> f;
-                         for (Real x : line_x) f.push_back(film.depth(x));
-                         return f;
-                       }(), xc).b;
-    auto depth_at = [&](Real x) { return s.a + s.b * (x - xc); };
+  // The surface of the latest sample: the local depth that selects the lower half, and the
+  // film through it for the pressure's reference.
+  Line surf;
+  Film film;
+  // The pressure's fit at every step (its particle-scale noise is large next to the slope
+  // over the middle third, and averages out over steps): sums since the last sample.
+  Real p_sum = 0.0, p_ref_sum = 0.0, p_vert_sum = 0.0;
+  int p_n = 0;
+  auto pressure_fit = [&](const Simulation<2>& sim) {
+    if (std::isnan(surf.b)) return;
     // The pressure's slope: in the film the pressure is hydrostatic across the depth,
     // p = rho g (h(x) - y), so dp/dx = rho g dh/dx. A plane a + b (x - xc) + c y fitted to
     // the fluid particles of the middle third in the lower half of the local depth (not on
@@ -177,26 +167,71 @@ CaseResult belt(const CaseOptions& o) {
     PlaneFit pf, pr;
     for (std::size_t i = 0; i < P.size(); ++i) {
       if (P.kind[i] != Kind::fluid || P.free_surface[i] || P.x[i].x() < x_lo || P.x[i].x() > x_hi) continue;
-      if (P.x[i].y() > 0.5 * depth_at(P.x[i].x())) continue;
       const Real d = P.x[i].x() - xc, y = P.x[i].y();
+      if (y > 0.5 * (surf.a + surf.b * d)) continue;
       pf.add(d, y, P.p[i] / (rho * g));
       pr.add(d, y, film.depth(P.x[i].x()) - y);
     }
     const auto bp = pf.slopes(), br = pr.slopes();
+    if (std::isnan(bp[0]) || std::isnan(br[0])) return;
+    p_sum += bp[0];
+    p_ref_sum += br[0];
+    p_vert_sum += bp[1];
+    ++p_n;
+  };
+  auto on_step = [&](const Simulation<2>& sim, const CaseSetup&) {
+    const bool early = sim.time() < t_a;
+    Window& w = sim.time() < t_b ? wa : wb;
+    pressure_fit(sim);
+    if (sim.time() < next_sample - 1e-12) return;
+    // Before the windows the slopes alone, less often, for the plot of their approach.
+    next_sample = sim.time() + (early ? 4.0 * sample_dt : sample_dt);
+    if (p_n > 0) {
+      // The pressure's steps since the last sample, into the window they fell in.
+      p_slopes.push_back(p_sum / p_ref_sum);
+      if (!early) {
+        w.p_samples += p_n;
+        w.p_slope += p_sum;
+        w.p_ref += p_ref_sum;
+        w.p_vertical += p_vert_sum;
+      }
+    } else {
+      p_slopes.push_back(nan_v);
+    }
+    p_sum = p_ref_sum = p_vert_sum = 0.0;
+    p_n = 0;
+    std::vector<Real> ys;
+    for (Real x : line_x) {
+      const Vec2 c = surface_crossing(sim, {x, h - 8.0 * dx}, {x, h + 8.0 * dx}, 161);
+      ys.push_back(c.y());
+      if (std::isnan(c.y())) ++lost_lines;
+    }
+    const Line s = fit_line(line_x, ys, xc);
+    if (std::isnan(s.b)) {
+      p_slopes.pop_back();
+      return;
+    }
+    surf = s;
+    film = film_through(k9, xc, line_x, s.a);
+    std::vector<Real> fy;
+    for (Real x : line_x) fy.push_back(film.depth(x));
+    const Real s_ref = fit_line(line_x, fy, xc).b;
+    auto depth_at = [&](Real x) { return s.a + s.b * (x - xc); };
+    const auto& P = sim.particles();
     ts.push_back(sim.time());
     slopes.push_back(s.b / s_ref);
-    p_slopes.push_back(bp[0] / br[0]);
+    {
+      Real vol = 0.0;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (P.kind[i] == Kind::fluid && P.x[i].x() >= x_lo && P.x[i].x() <= x_hi) vol += P.m[i] / sim.settings().rho0;
+      depth_ks.push_back(s.a);
+      depth_vol.push_back(vol / (x_hi - x_lo));
+    }
     if (early) return;
     ++w.samples;
     w.slope += s.b;
     w.slope_ref += s_ref;
     w.depth += s.a;
-    if (!std::isnan(bp[0]) && !std::isnan(br[0])) {
-      ++w.p_samples;
-      w.p_slope += bp[0];
-      w.p_ref += br[0];
-      w.p_vertical += bp[1];
-    }
     // The fluid particles of the middle third at their own eta: the profile error and the
     // mean flux, sum V_i u_i / (L/3) with the particles' volumes m_i / rho0.
     Real q = 0.0, vol = 0.0;
@@ -318,15 +353,16 @@ CaseResult belt(const CaseOptions& o) {
   res.panels.push_back({"free surface at the end", "x [m]", "y [m]", false});
   res.panels.push_back({"u(y) in the middle third (mean of the last quarter)", "u / U", "eta = y / h", false});
   res.panels.push_back({"surface slope in the middle third", "t [s]", "slope / thin film's", false});
+  res.panels.push_back({"mean depth of the middle third", "t [s]", "depth / filled depth", false});
   write(o, res, "surface.csv", sx, sy, "SPH, kernel sum 1/2", "markers", 0);
   if (ended) {
     // The thin-film surface over the whole length, d(h^3)/dx = 9 mu U / (rho g), through
     // the measured mean depth of the middle third.
-    const Film film = film_through(k9, xc, line_x, hb);
+    const Film whole = film_through(k9, xc, line_x, hb);
     std::vector<Real> ex, ey;
     for (int k = 0; k <= 100; ++k) {
       const Real x = L * k / 100.0;
-      const Real h3 = film.hm * film.hm * film.hm + k9 * (x - xc);
+      const Real h3 = whole.hm * whole.hm * whole.hm + k9 * (x - xc);
       if (!(h3 > 0.0)) continue;
       ex.push_back(x);
       ey.push_back(std::cbrt(h3));
@@ -352,6 +388,13 @@ CaseResult belt(const CaseOptions& o) {
     write(o, res, "slope_pressure.csv", ts, p_slopes, "SPH, pressure (plane fit)", "line", 2);
     write(o, res, "slope.csv", ts, slopes, "SPH, kernel-sum surface (line fit)", "line", 2);
     write(o, res, "slope_exact.csv", {0.0, end}, {1.0, 1.0}, "thin film", "line", 2);
+    std::vector<Real> dk, dv;
+    for (std::size_t k = 0; k < depth_ks.size(); ++k) {
+      dk.push_back(depth_ks[k] / h);
+      dv.push_back(depth_vol[k] / h);
+    }
+    write(o, res, "depth_kernel_sum.csv", ts, dk, "kernel-sum surface (line fit's mean)", "line", 3);
+    write(o, res, "depth_volume.csv", ts, dv, "fluid volume / (L/3)", "line", 3);
   }
   return res;
 }
