@@ -95,6 +95,7 @@ struct Window {
   Real slope = 0.0, slope_ref = 0.0, depth = 0.0;  // the kernel-sum surface's line fit
   Real p_slope = 0.0, p_ref = 0.0, p_vertical = 0.0;  // the pressure's plane fit, over rho g
   Real mass_depth = 0.0;                             // fluid volume over the middle third / (L/3)
+  Real density = 0.0, density_n = 0.0;               // summation density below the surface rows
   Real e2 = 0.0, count = 0.0;  // sum of (u_i/U - f(eta_i))^2 over particles and samples
   Real flux = 0.0;             // sum over the samples of the mean flux over the middle third
   std::vector<Real> probe_u, bin_u, bin_n;
@@ -243,6 +244,10 @@ CaseResult belt(const CaseOptions& o) {
       w.count += 1.0;
       q += P.m[i] / sim.settings().rho0 * P.v[i].x();
       vol += P.m[i] / sim.settings().rho0;
+      if (eta < 0.75) {
+        w.density += P.rho[i];
+        w.density_n += 1.0;
+      }
       const auto bin = std::clamp(static_cast<int>(std::floor(eta * rows)), 0, rows - 1);
       w.bin_u[static_cast<std::size_t>(bin)] += P.v[i].x() / U;
       w.bin_n[static_cast<std::size_t>(bin)] += 1.0;
@@ -334,9 +339,11 @@ CaseResult belt(const CaseOptions& o) {
   res.notes.emplace_back(b);
   std::snprintf(b, sizeof b,
                 "mid-length depth (kernel sum 1/2) %.5g m, volume of the middle third's fluid / (L/3) %.5g m, filled "
-                "%.5g m; pressure's vertical gradient / (rho g) %.4g (hydrostatic: -1); %d + %d samples",
-                hb, mean(wb.mass_depth, wb.samples, ended), h, mean(wb.p_vertical, wb.p_samples, p_ended), wa.samples,
-                wb.samples);
+                "%.5g m; summation density / rho0 below eta = 3/4 %.4g; pressure's vertical gradient / (rho g) %.4g "
+                "(hydrostatic: -1); %d + %d samples",
+                hb, mean(wb.mass_depth, wb.samples, ended), h,
+                wb.density_n > 0.0 ? wb.density / wb.density_n / rho : nan_v,
+                mean(wb.p_vertical, wb.p_samples, p_ended), wa.samples, wb.samples);
   res.notes.emplace_back(b);
   std::snprintf(b, sizeof b,
                 "slopes (last quarter, quarter before, film): pressure %.5g, %.5g, %.5g; kernel-sum surface %.5g, "
