@@ -114,7 +114,11 @@ CaseResult belt(const CaseOptions& o) {
   const Real g = -params.reals("fluid.gravity")[1];
   const Real end = params.real("belt.end_time");
   // A whole number of rows across the depth (a convergence study asks for ratios of sqrt 2).
-  const Real dx_case = h / std::round(h / spacing(o, h / 10.0, h / 16.0, h / 24.0));
+  // The test resolution (the ctest label) is the standard one, with its tolerances: at h/10
+  // the lower half of the film is five rows, and there the pressure slope drifts away from
+  // the surface's late in the run as the particles that turned at the upstream wall arrive
+  // along the belt (docs/validation.md, "belt").
+  const Real dx_case = h / std::round(h / spacing(o, h / 16.0, h / 16.0, h / 24.0));
   // The run's own spacing: an override of discretisation.spacing (applied after the case's)
   // counts, so that the surface lines and the rows of eta follow it.
   std::vector<std::string> sets = {"discretisation.spacing=" + num(dx_case)};
@@ -313,10 +317,10 @@ CaseResult belt(const CaseOptions& o) {
   res.measures.push_back({"surface slope in the middle third from the pressure: dp/dx / (rho g) of a plane fitted to p "
                           "over the fluid particles of the lower half of the depth (time mean over the last quarter) "
                           "against the same fit of the thin film through the measured surface: relative error",
-                          100.0 * e_p_slope, tol(o, 3.0, 10.0), "%"});
+                          100.0 * e_p_slope, 3.0, "%"});
   res.measures.push_back({"velocity profile in the middle third, probes at eta = (m + 1/2)/20 on 11 verticals, mean over "
                           "them and the last quarter: L2 error / U",
-                          100.0 * e_probe, tol(o, 2.0, 4.0), "%"});
+                          100.0 * e_probe, 2.0, "%"});
   res.measures.push_back({"net flux through the middle third (time mean over the last quarter) / (U h)", 100.0 * e_flux,
                           1.0, "%"});
   res.measures.push_back({"steady state: change of the mean pressure slope from the quarter before / film slope",
