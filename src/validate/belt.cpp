@@ -114,10 +114,9 @@ CaseResult belt(const CaseOptions& o) {
   const Real g = -params.reals("fluid.gravity")[1];
   const Real end = params.real("belt.end_time");
   // A whole number of rows across the depth (a convergence study asks for ratios of sqrt 2).
-  // The test resolution (the ctest label) is the standard one, with its tolerances: at h/10
-  // the lower half of the film is five rows, and there the pressure slope drifts away from
-  // the surface's late in the run as the particles that turned at the upstream wall arrive
-  // along the belt (docs/validation.md, "belt").
+  // The test resolution is the standard one, with its tolerances: at h/10 the lower half of
+  // the film is five rows, and there the pressure slope drifts away from the surface's late
+  // in the run (docs/validation.md, "belt").
   const Real dx_case = h / std::round(h / spacing(o, h / 16.0, h / 16.0, h / 24.0));
   // The run's own spacing: an override of discretisation.spacing (applied after the case's)
   // counts, so that the surface lines and the rows of eta follow it.
