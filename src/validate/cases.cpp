@@ -32,11 +32,7 @@ const std::vector<ValidationCase>& validation_cases() {
       {"power-law-couette",
        "power-law (n = 0.5) Taylor-Couette flow: omega(r) and the torque on the inner cylinder (run when named)",
        power_law_couette, false},
-      // In development: it meets its tolerances at the standard spacing, but at --fine the
-      // pressure slope is not steady within the run (one-particle bumps ride along the
-      // surface; docs/validation.md, "belt"), so it runs only when named.
-      {"belt", "a sliding floor under a shallow free-surface layer: the thin-film slope and profile (run when named)",
-       belt, false},
+      {"belt", "a sliding floor under a shallow free-surface layer: the thin-film slope and profile", belt},
   };
   return cases;
 }

@@ -34,7 +34,7 @@ TEST_P(ValidationRun, MeetsItsTolerancesAtTheTestResolution) {
 INSTANTIATE_TEST_SUITE_P(Cases, ValidationRun,
                          ::testing::Values("hydrostatic", "dam-break", "frames", "spin-up", "taylor-couette", "cavity",
                                            "taylor-green", "poiseuille", "couette", "power-law-poiseuille",
-                                           "carreau-poiseuille"),
+                                           "carreau-poiseuille", "belt"),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                            std::string s = param_info.param;
                            for (char& c : s)
