@@ -28,10 +28,7 @@ const std::vector<ValidationCase>& validation_cases() {
       {"carreau-poiseuille", "Carreau channel driven by a body force: the steady profile", carreau_poiseuille},
       {"power-law-couette", "power-law (n = 0.5) Taylor-Couette flow: omega(r) and the torque on the inner cylinder",
        power_law_couette},
-      // In development: its profile misses at the standard spacing and its slope is resolved by
-      // less than one spacing (docs/validation.md, "belt"), so it runs only when named.
-      {"belt", "a sliding floor under a shallow free-surface layer: the thin-film slope and profile (run when named)",
-       belt, false},
+      {"belt", "a sliding floor under a shallow free-surface layer: the thin-film slope and profile", belt},
   };
   return cases;
 }
