@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <omp.h>
 
@@ -14,8 +13,13 @@ template <int D>
 void ParticleShifting<D>::apply(Real dt, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
                                 const NeighborList& nl, const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel,
                                 std::vector<Vec<D>>& work) {
-  const Real d_max = s.shifting_stability_limit ? diffusion_limit(kernel, s.dx) : std::numeric_limits<Real>::infinity();
-  std::visit([&](const auto& k) { apply_with(k, dt, d_max, p, is_fluid, nl, s, work); }, kernel);
+  // The bound is a template flag, so that a run without it keeps the loop it had.
+  if (s.shifting_stability_limit) {
+    const Real d_max = diffusion_limit(kernel, s.dx);
+    std::visit([&](const auto& k) { apply_with<true>(k, dt, d_max, p, is_fluid, nl, s, work); }, kernel);
+  } else {
+    std::visit([&](const auto& k) { apply_with<false>(k, dt, 0.0, p, is_fluid, nl, s, work); }, kernel);
+  }
 }
 
 template <int D>
@@ -33,7 +37,7 @@ Real ParticleShifting<D>::diffusion_limit(const AnyKernel<D>& kernel, Real dx) {
 }
 
 template <int D>
-template <class K>
+template <bool Limited, class K>
 void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Real d_max, Particles<D>& p,
                                      const std::vector<std::uint8_t>& is_fluid, const NeighborList& nl,
                                      const SchemeSettingsOf<D>& s, std::vector<Vec<D>>& work) {
@@ -90,8 +94,10 @@ void ParticleShifting<D>::apply_with(const K& kernel, Real dt, Real d_max, Parti
       for (std::int64_t e = 0; e < len; ++e)
         for (int d = 0; d < D; ++d) grad_c[d] += C[e] * R[D * e + d];
       // D = A h |v| dt (Lind et al. 2012), bounded by the shift's own stability limit
-      // where shifting.stability_limit asks for it (d_max infinite otherwise).
-      Vec<D> dx = -std::min(s.shifting_coefficient * h * p.v[i].norm() * dt, d_max) * grad_c;
+      // where shifting.stability_limit asks for it.
+      Real diffusion = s.shifting_coefficient * h * p.v[i].norm() * dt;
+      if constexpr (Limited) diffusion = std::min(diffusion, d_max);
+      Vec<D> dx = -diffusion * grad_c;
       if (tangential && p.free_surface[i]) {
         // Lind et al. (2012) at the free surface: the shift loses its component along the
         // normal n, taken from the gradient of the plain kernel sum (without the tensile

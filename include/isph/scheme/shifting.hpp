@@ -23,7 +23,7 @@ class ParticleShifting {
              const SchemeSettingsOf<D>& s, const AnyKernel<D>& kernel, std::vector<Vec<D>>& work);
 
  private:
-  template <class K>
+  template <bool Limited, class K>
   void apply_with(const K& kernel, Real dt, Real d_max, Particles<D>& p, const std::vector<std::uint8_t>& is_fluid,
                   const NeighborList& nl, const SchemeSettingsOf<D>& s, std::vector<Vec<D>>& work);
   /// 1 / lambda_max for the kernel's h and the spacing it was computed for (0: not yet).
