@@ -51,17 +51,10 @@ void GeneralizedBackwardEuler<D>::start(const Particles<D>& p, const std::vector
 
 template <int D>
 void GeneralizedBackwardEuler<D>::update_viscosity(const ViscousInputs<D>& in, const std::vector<Vec<D>>& v) {
-  // The shear rate of ops::shear_rate, from the velocity gradient kept for the transpose term.
+  // The velocity gradient the shear rate comes from is kept for the transpose term.
+  ops::shear_rate<D>(in.pairs, v, in.p.m, in.rho_op, in.nl, in.is_fluid, gamma_, in.beta, in.offset, min_det,
+                     &grad_v_);
   const auto n = static_cast<std::int64_t>(in.p.size());
-  gamma_.resize(in.p.size());
-  grad_v_.resize(in.p.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (!in.is_fluid[i]) continue;
-    grad_v_[i] = ops::velocity_gradient<D>(in.pairs, v, in.p.m, in.rho_op, in.nl, static_cast<std::size_t>(i), in.beta,
-                                           in.offset, min_det);
-    gamma_[i] = ops::shear_rate_of<D>(grad_v_[i]);
-  }
   // The first particle whose viscosity is not usable, if any (a minimum: the same for any
   // thread count).
   std::int64_t bad = n;

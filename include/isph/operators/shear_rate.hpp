@@ -60,19 +60,23 @@ template <int D>
 }
 
 /// gamma_i of every particle with want[i] (the others are left untouched), from the pairs of
-/// nl with their extrapolated-wall factors (or none).
+/// nl with their extrapolated-wall factors (or none); with gradient_out, also the velocity
+/// gradient it came from (for the transpose term of stress_transpose.hpp).
 template <int D>
 void shear_rate(const PairCache<D>& pc, const std::vector<Vec<D>>& v, const std::vector<Real>& m,
                 const std::vector<Real>& rho, const NeighborList& nl, const std::vector<std::uint8_t>& want,
                 std::vector<Real>& gamma_out, const std::vector<Real>* beta = nullptr,
-                const std::vector<Vec<D>>* offset = nullptr, Real min_det = 0.05) {
+                const std::vector<Vec<D>>* offset = nullptr, Real min_det = 0.05,
+                std::vector<Eigen::Matrix<Real, D, D>>* gradient_out = nullptr) {
   const auto n = static_cast<std::int64_t>(nl.particles());
   gamma_out.resize(static_cast<std::size_t>(n));
+  if (gradient_out) gradient_out->resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     if (!want[i]) continue;
-    gamma_out[i] = shear_rate_of<D>(
-        velocity_gradient<D>(pc, v, m, rho, nl, static_cast<std::size_t>(i), beta, offset, min_det));
+    const auto G = velocity_gradient<D>(pc, v, m, rho, nl, static_cast<std::size_t>(i), beta, offset, min_det);
+    gamma_out[i] = shear_rate_of<D>(G);
+    if (gradient_out) (*gradient_out)[i] = G;
   }
 }
 
