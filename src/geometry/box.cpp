@@ -71,7 +71,7 @@ Scene3 box_tank(const BoxTankSpec& s) {
   }
 
   Scene3 scene;
-  scene.bodies = {Body3{"tank"}};
+  scene.bodies = {BodyOf<3>{"tank", {}, {}}};
   auto& P = scene.particles;
 
   // The faces a grid point (i, j, k) lies on, as outward normals: the floor (k = 0) and

@@ -15,20 +15,17 @@
 // With a periodic depth the y faces are left open: the floor and the x walls run on
 // across y with period `depth`, and the scene's periodicity says so, so that a flow
 // extruded across the depth (a 2D flow) is a 3D run with walls on three faces.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "isph/boundary/motion.hpp"
 #include "isph/core/types.hpp"
+#include "isph/geometry/scenes.hpp"
 #include "isph/neighbors/periodic.hpp"
 #include "isph/particles/particles.hpp"
 
 namespace isph::geometry {
-
-/// A boundary body of a 3D scene. The box stands still; 3D motion laws would come with
-/// a 3D scheme (boundary/motion.hpp is 2D), so a 3D body holds only its name for now.
-struct Body3 {
-  std::string name;
-};
 
 /// The region the fluid must stay in: an axis-aligned box (hi may be infinite: open top;
 /// along a periodic axis [lo, hi) is the period, which positions are wrapped into).
@@ -40,12 +37,22 @@ struct BoxRegion {
   }
 };
 
-/// A 3D scene, as the 2D Scene holds one: particles, bodies, the container.
+/// A 3D scene, as the 2D Scene holds one: particles, bodies with their motion laws, the
+/// container.
 struct Scene3 {
   Particles<3> particles;
-  std::vector<Body3> bodies;
+  std::vector<BodyOf<3>> bodies;
   BoxRegion container;
-  Periodicity<3> periodic;  ///< the scene's periodic axes (y with a periodic depth), for SchemeSettingsOf<3>
+  /// An extruded scene (extrude.hpp): the 2D region the (x, y) of the fluid must stay in,
+  /// which may turn with its body; the box `container` then bounds it and the period.
+  std::optional<Container> section;
+  Periodicity<3> periodic;  ///< the scene's periodic axes, for SchemeSettingsOf<3>
+
+  /// True if x lies inside the container at time t (and in its section, if extruded).
+  [[nodiscard]] bool contains(const Vec3& x, Real t) const {
+    if (section && !section->contains(Vec2(x.x(), x.y()), t)) return false;
+    return container.contains(x);
+  }
 };
 
 /// The box [0, width] x [0, depth] x [0, height], open at z = height, with a block of
