@@ -222,6 +222,9 @@ io::Settings<S> declare() {
          .note = "; 0.974 gives Re = rho omega R Rr / mu = 9.7 at 1.5 rad/s"},
         &S::mu);
   k.add({.key = "fluid.gravity", .unit = "m/s^2", .doc = "gravity in the inertial frame"}, &S::gravity);
+  k.add({.key = "fluid.pressure_gradient", .unit = "Pa/m",
+         .doc = "mean pressure gradient imposed along the periodic axes (zero along the others)"},
+        &S::pressure_gradient);
   declare_rheology(k);
 
   k.add({.key = "discretisation.spacing", .unit = "m", .range = "> 0", .doc = "particle spacing dx",

@@ -119,14 +119,19 @@ void GeneralizedBackwardEuler<D>::iterate_picard(const ViscousInputs<D>& in, Rea
     // the last iterate (its eta and its velocity gradient): at the fixed point the step is
     // backward Euler of div(2 eta D), up to a gradient that the projection takes up. Without
     // it, v^n itself, as before.
-    if (transpose_) {
+    // The imposed pressure gradient's acceleration a goes inside as well, as in
+    // BackwardEulerMorris.
+    const Vec<D> a = in.s.imposed_acceleration();
+    const bool shifted = transpose_ || !a.isZero(0.0);
+    if (shifted) {
       rhs_.resize(p.size());
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < n; ++i)
-        rhs_[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * transpose_acc_[i]) : p.v[i];
+        rhs_[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * ((transpose_ ? transpose_acc_[i] : Vec<D>::Zero()) + a))
+                                 : p.v[i];
     }
     // Each solve starts from the last iterate: near the fixed point it is nearly the answer.
-    const auto res = system_.solve(transpose_ ? rhs_ : p.v, v_star, in.s.viscous_solver);
+    const auto res = system_.solve(shifted ? rhs_ : p.v, v_star, in.s.viscous_solver);
     report.viscous_iterations += res.iterations;
     report.viscous_residual = res.residual;  // the last solve's: the one v~ comes from
     report.viscous_converged = report.viscous_converged && res.converged;

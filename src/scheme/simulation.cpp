@@ -39,6 +39,10 @@ Simulation<D>::Simulation(Particles<D> particles, std::vector<BodyOf<D>> bodies,
   // ignored without a word.
   if (rheology.newtonian() && !(rheology.viscosity(0.0, s_.rheology.temperature) == s_.mu))
     throw std::invalid_argument("Simulation: a Newtonian rheology's viscosity must be settings.mu");
+  for (int d = 0; d < D; ++d)
+    if (s_.pressure_gradient[d] != 0.0 && !s_.periodic.axis[static_cast<std::size_t>(d)])
+      throw std::invalid_argument("Simulation: a pressure gradient can be imposed along a periodic axis only (axis " +
+                                  std::to_string(d) + " is not periodic)");
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.kind[i] != Kind::fluid && (p_.body[i] < 0 || p_.body[i] >= static_cast<int>(bodies.size())))

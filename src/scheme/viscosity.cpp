@@ -14,8 +14,9 @@ void ExplicitMorris<D>::predict(const ViscousInputs<D>& in, Real dt, std::vector
   const auto& p = in.p;
   ops::viscous_acceleration<D>(in.pairs, in.s.mu, p.v, p.m, in.rho_op, in.nl, in.is_fluid, acc, in.beta, in.offset);
   const auto n = static_cast<std::int64_t>(p.size());
+  const Vec<D> a = in.s.imposed_acceleration();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) v_star[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * acc[i]) : p.v[i];
+  for (std::int64_t i = 0; i < n; ++i) v_star[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * (acc[i] + a)) : p.v[i];
 }
 
 template <int D>
@@ -25,20 +26,23 @@ void ExplicitMonaghan<D>::predict(const ViscousInputs<D>& in, Real dt, std::vect
   ops::viscous_acceleration_monaghan<D>(in.pairs, in.s.mu, 0.01 * in.s.h() * in.s.h(), p.v, p.m, in.rho_op, in.nl,
                                         in.is_fluid, acc, in.beta, in.offset);
   const auto n = static_cast<std::int64_t>(p.size());
+  const Vec<D> a = in.s.imposed_acceleration();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) v_star[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * acc[i]) : p.v[i];
+  for (std::int64_t i = 0; i < n; ++i) v_star[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * (acc[i] + a)) : p.v[i];
 }
 
 template <int D>
 void BackwardEulerMorris<D>::predict(const ViscousInputs<D>& in, Real dt, std::vector<Vec<D>>& acc,
                                      std::vector<Vec<D>>& v_star, StepReport& report) {
-  // (I - dt L) v~ = v^n, warm-started from v^n, then v* = v~ + dt F: the body force is
-  // added after the implicit viscous sub-step, not diffused by it, or the part of it
-  // that the pressure balances leaks into the no-slip walls (docs/numerics.md).
+  // (I - dt L) v~ = v^n + dt a, warm-started from v^n, then v* = v~ + dt F: the body force
+  // is added after the implicit viscous sub-step, not diffused by it, or the part of it
+  // that the pressure balances leaks into the no-slip walls (docs/numerics.md); the
+  // imposed pressure gradient's a = -G / rho0, which no pressure balances, goes inside.
   const auto& p = in.p;
   std::copy(p.v.begin(), p.v.end(), v_star.begin());
   system.assemble(in.pairs, in.s.mu, dt, p.v, p.m, in.rho_op, in.nl, in.is_fluid, in.beta, in.offset);
-  const auto res = system.solve(p.v, v_star, in.s.viscous_solver);
+  const auto& b = with_imposed_gradient(in, dt, p.v, rhs);
+  const auto res = system.solve(b, v_star, in.s.viscous_solver);
   report.viscous_iterations = res.iterations;
   report.viscous_residual = res.residual;
   report.viscous_converged = res.converged;

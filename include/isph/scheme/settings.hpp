@@ -135,6 +135,13 @@ struct SchemeSettingsOf {
   Real mu = 0.974;      ///< dynamic viscosity [Pa s] (of the Newtonian rheology)
   rheology::RheologySettings rheology;  ///< [fluid] rheology and its parameters
   Vec<D> gravity = standard_gravity<D>();  ///< in the inertial frame [m/s^2]
+  /// A mean pressure gradient G imposed along periodic axes [Pa/m], zero along the others:
+  /// the fluid is driven by -G / rho0, which a periodic pressure cannot balance (the
+  /// pressure rise over one lead of a conveying element; extrusion.md section 4). Unlike
+  /// a body force it enters the implicit viscous steps inside the solve,
+  /// (I - dt L) v~ = v^n - dt G / rho0, so that their steady state is the steady flow for
+  /// any dt (docs/numerics.md, "Implicit viscosity"); the explicit steps add it to F.
+  Vec<D> pressure_gradient = Vec<D>::Zero();
   Real dx = 0.001;      ///< particle spacing [m]
   Real h_over_dx = 1.3;
   /// Verlet skin of the neighbour search, in spacings: the candidates within 2h + skin
@@ -212,6 +219,8 @@ struct SchemeSettingsOf {
 
   [[nodiscard]] Real h() const { return h_over_dx * dx; }
   [[nodiscard]] Real nu() const { return mu / rho0; }
+  /// The acceleration of the imposed pressure gradient, -G / rho0.
+  [[nodiscard]] Vec<D> imposed_acceleration() const { return -pressure_gradient / rho0; }
 };
 
 // The case layer is two-dimensional.

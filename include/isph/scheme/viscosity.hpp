@@ -56,6 +56,22 @@ template <int D>
   return ops::morris_pair<D>(c, f, dv);
 }
 
+/// The right-hand side of an implicit viscous sub-step, v^n + dt a with the imposed pressure
+/// gradient's acceleration a (SchemeSettingsOf::imposed_acceleration) at the fluid particles:
+/// base itself when a = 0, else written into `scratch`.
+template <int D>
+[[nodiscard]] inline const std::vector<Vec<D>>& with_imposed_gradient(const ViscousInputs<D>& in, Real dt,
+                                                                     const std::vector<Vec<D>>& base,
+                                                                     std::vector<Vec<D>>& scratch) {
+  const Vec<D> a = in.s.imposed_acceleration();
+  if (a.isZero(0.0)) return base;
+  scratch.resize(base.size());
+  const auto n = static_cast<std::int64_t>(base.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) scratch[i] = in.is_fluid[i] ? Vec<D>(base[i] + dt * a) : base[i];
+  return scratch;
+}
+
 /// Explicit Eq. 12 (Morris 1997): acc += the viscous acceleration, v* = v + dt acc.
 template <int D>
 struct ExplicitMorris {
@@ -70,10 +86,12 @@ struct ExplicitMonaghan {
                StepReport& report);
 };
 
-/// Backward Euler of the Morris operator: (I - dt L) v~ = v^n, then v* = v~ + dt F.
+/// Backward Euler of the Morris operator: (I - dt L) v~ = v^n + dt a (the imposed pressure
+/// gradient's), then v* = v~ + dt F.
 template <int D>
 struct BackwardEulerMorris {
   ImplicitViscosity<D> system;
+  std::vector<Vec<D>> rhs;  ///< v^n + dt a, when a is not zero
   void predict(const ViscousInputs<D>& in, Real dt, std::vector<Vec<D>>& acc, std::vector<Vec<D>>& v_star,
                StepReport& report);
 };
