@@ -70,7 +70,9 @@ const std::vector<Recorded>& table() {
       {"dam-break", {}, 1200, 300,
        {{300, 0x660948c2d9591e6aull}, {600, 0x6aa731de3463e068ull}, {900, 0xd9d5798105ad5b0dull},
         {1200, 0x872668edf0f481c7ull}}},
-      {"cavity", {}, 2000, 500,
+      // cavity and poiseuille with the extrapolated wall's cap they had when the table was
+      // recorded (1.5; 4 since), then as their case files now run them.
+      {"cavity", {"boundary.viscous_wall_beta_max=1.5"}, 2000, 500,
        {{500, 0x59b44c6c843bbb78ull}, {1000, 0x8dda1b44d6a6f854ull}, {1500, 0xfe9c06fa75118180ull},
         {2000, 0xe99189e666774231ull}}},
       {"taylor-couette", {}, 2000, 500,
@@ -88,7 +90,12 @@ const std::vector<Recorded>& table() {
        {{500, 0xf0378e4a9424b738ull}, {1000, 0x5dd771c8ac9be417ull}}},
       {"dam-break", {"pressure.solver=cg", "pressure.preconditioner=amg"}, 500, 250,
        {{250, 0xc33a0f531925a6abull}, {500, 0xd843378da9ee1a7cull}}},
-      {"poiseuille", {}, 1000, 500, {{500, 0x568758e6b0056e88ull}, {1000, 0xe33b840aae11fa27ull}}},
+      {"poiseuille", {"boundary.viscous_wall_beta_max=1.5"}, 1000, 500,
+       {{500, 0x568758e6b0056e88ull}, {1000, 0xe33b840aae11fa27ull}}},
+      {"cavity", {}, 2000, 500,
+       {{500, 0xe12d2a90e031f9f6ull}, {1000, 0xc073b966c0c0ccb4ull}, {1500, 0xe072acd2ef315b4aull},
+        {2000, 0xea12e325febe51c5ull}}},
+      {"poiseuille", {}, 1000, 500, {{500, 0x3be9fceddb978554ull}, {1000, 0x0e2dc2c07f294cbeull}}},
       // spin-up with the zero-mean pressure and taylor-green without the shift's stability
       // limit, as their case files had them when the table was recorded.
       {"spin-up", {"pressure.closed_domain=mean"}, 1000, 500,

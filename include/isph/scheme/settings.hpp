@@ -177,7 +177,13 @@ struct SchemeSettingsOf {
   bool contact_density_relaxation = true;
   ViscousOperator viscous_operator = ViscousOperator::morris;
   ViscousWall viscous_wall = ViscousWall::wall_velocity;
-  Real viscous_wall_beta_max = 1.5;  ///< Morris, Fox & Zhu (1997)
+  /// The cap on the extrapolated wall's beta = 1 + d_boundary / d_fluid. Morris, Fox & Zhu
+  /// (1997) cap it at 1.5 against fluid particles that come close to the wall; on the
+  /// lattice the first fluid row stands dx/2 from the wall line, where the nearest dummies
+  /// need beta = 2 and the next 4, so a cap of 1.5 shortens every one of that row's wall
+  /// pairs and the wall slips (docs/numerics.md, "beta_max"). 4 is the least cap
+  /// that leaves the first row's kernel (2h = 2.6 dx) linear.
+  Real viscous_wall_beta_max = 4.0;
   /// Renormalise the pressure gradient on free-surface particles (see correct()).
   bool surface_gradient_correction = true;
   /// The correction is skipped where det M is below this (too few neighbours to trust M).
