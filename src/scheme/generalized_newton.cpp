@@ -190,7 +190,7 @@ void GeneralizedBackwardEuler<D>::iterate_newton(const ViscousInputs<D>& in, Rea
     grad_v_.swap(trial_.grad);
     transpose_acc_.swap(trial_.transpose);
     rhs_.swap(trial_.rhs);
-    std::swap(system_, trial_.system);
+    system_.swap(trial_.system);
     residual_.swap(trial_.residual);
     v_star.swap(trial_.v);
     change = viscosity_change(in.is_fluid);

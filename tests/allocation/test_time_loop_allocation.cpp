@@ -242,3 +242,26 @@ TEST(TimeLoopAllocation, TheMultigridStepOnTheProjectsSide) {
       "dam-break-bench", {"discretisation.spacing=0.04", "pressure.solver=cg", "pressure.preconditioner=amg"});
   EXPECT_EQ(c.news, 0);
 }
+
+// The melt tank: a generalized-Newtonian viscosity by Picard iterations, then by Newton's
+// (Jacobian-free Newton-Krylov with its GMRES cycles and line search).
+TEST(TimeLoopAllocation, TheMeltStepWithPicardIterations) {
+  const auto c = allocations_of_case("revolving-tank-melt", {"discretisation.spacing=0.004"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
+}
+
+TEST(TimeLoopAllocation, TheMeltStepWithNewtonIterations) {
+  const auto c =
+      allocations_of_case("revolving-tank-melt", {"discretisation.spacing=0.004", "viscosity.nonlinear=newton"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
+}
+
+// A periodic channel driven by an imposed pressure gradient inside the implicit solve.
+TEST(TimeLoopAllocation, TheImposedPressureGradientStep) {
+  const auto c = allocations_of_case("poiseuille", {"fluid.gravity=[0.0, 0.0]", "fluid.pressure_gradient=[-0.2, 0.0]",
+                                                    "time.viscous_scheme=implicit"});
+  EXPECT_EQ(c.news, 0);
+  EXPECT_LE(c.mallocs, 3 * window);
+}

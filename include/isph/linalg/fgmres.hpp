@@ -49,6 +49,7 @@ class Fgmres {
     cs_.setZero(m);
     sn_.setZero(m);
     g_.setZero(m + 1);
+    y_.setZero(m);  // its first k entries are a cycle's: one size for every cycle
     bool zero_start = x.isZero(0.0);
     for (;;) {
       // r = b - A x (b itself from a zero start: no operator application).
@@ -103,7 +104,7 @@ class Fgmres {
       }
       // y = H^-1 g on the k columns (upper triangular after the rotations), x += Z y. A zero
       // diagonal (a singular operator on the Krylov space) ends the solve unconverged.
-      y_ = g_.head(k);
+      y_.head(k) = g_.head(k);
       for (int i = k - 1; i >= 0; --i) {
         Real sum = y_[i];
         for (int l = i + 1; l < k; ++l) sum -= H_(i, l) * y_[l];

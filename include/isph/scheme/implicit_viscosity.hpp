@@ -90,6 +90,24 @@ class ImplicitViscosity {
   /// The row of each particle, -1 for a particle that is not an unknown.
   [[nodiscard]] const std::vector<int>& row_of() const { return row_of_; }
 
+ public:
+  /// Exchanges two systems member by member. Eigen's SparseMatrix has no move constructor,
+  /// so std::swap would copy the matrix; the Newton iterations exchange their trial system
+  /// with the current one every iteration (generalized_newton.cpp).
+  void swap(ImplicitViscosity& o) noexcept {
+    std::swap(dt_, o.dt_);
+    row_of_.swap(o.row_of_);
+    particle_of_.swap(o.particle_of_);
+    capacity_.swap(o.capacity_);
+    mass_.swap(o.mass_);
+    boundary_.swap(o.boundary_);
+    std::swap(csr_, o.csr_);
+    A_.swap(o.A_);
+    b_.swap(o.b_);
+    x_.swap(o.x_);
+    std::swap(solver_, o.solver_);
+  }
+
  private:
   /// factor(q, i, j): the geometric factor of pair q; visc(i, j): its viscosity (mu of Eq. 12).
   template <class F, class V>
