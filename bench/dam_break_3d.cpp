@@ -24,6 +24,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "isph/core/error.hpp"
@@ -162,11 +163,14 @@ int run(const Options& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const int n = cells_for(o.fluid);
   const Real dx = column / n;
-  const auto sc = scene(dx, n);
+  auto sc = scene(dx, n);
   std::size_t fluid = 0;
   for (const auto k : sc.particles.kind) fluid += k == Kind::fluid;
   const std::size_t all = sc.particles.size();
-  Simulation<3> sim(sc.particles, sc.bodies, settings(dx, sc));
+  // The particles move into the simulation: a copy left in the scene would count in the
+  // peak resident set.
+  const auto s = settings(dx, sc);
+  Simulation<3> sim(std::move(sc.particles), sc.bodies, s);
 
   std::printf("3D dam break: column %d x %d x %d cells of dx = %.6g m in a %d x %d x %d tank\n", n, n, 2 * n, dx,
               4 * n, 2 * n, 3 * n);
