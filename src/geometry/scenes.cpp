@@ -194,8 +194,8 @@ Scene annulus(const AnnulusSpec& s) {
 }
 
 Scene cavity(const CavitySpec& s) {
-  const Real L = s.size;
-  if (!(L > 8.0 * s.dx)) throw std::invalid_argument("cavity: the box must hold 8 spacings");
+  const Real L = s.size, W = s.width > 0.0 ? s.width : s.size;
+  if (!(L > 8.0 * s.dx && W > 8.0 * s.dx)) throw std::invalid_argument("cavity: the box must hold 8 spacings");
   Scene scene;
   Body lid{"lid", MotionLaw{}, {}};
   lid.velocity.kind = VelocityLaw::Kind::constant;
@@ -205,22 +205,22 @@ Scene cavity(const CavitySpec& s) {
   // corners and the lid's velocity jump sits between its end particles and the corners),
   // left.
   const std::vector<Piece> chain = {
-      Piece::segment({0.0, 0.0}, {L, 0.0}, 0),
-      Piece::segment({L, 0.0}, {L, L}, 0),
-      Piece::segment({L, L}, {0.0, L}, lid_body, 1),
+      Piece::segment({0.0, 0.0}, {W, 0.0}, 0),
+      Piece::segment({W, 0.0}, {W, L}, 0),
+      Piece::segment({W, L}, {0.0, L}, lid_body, 1),
       Piece::segment({0.0, L}, {0.0, 0.0}, 0),
   };
   add_walls(scene, chain, true, s.rho0, s.dx, s.dummy_layers);
-  add_fluid(scene, lattice_fill(Vec2::Zero(), L, L, s.dx), s.rho0);
+  add_fluid(scene, lattice_fill(Vec2::Zero(), W, L, s.dx), s.rho0);
   scene.container.kind = Container::Kind::box;
   scene.container.lo = {0.0, 0.0};
-  scene.container.hi = {L, L};
+  scene.container.hi = {W, L};
   Outline walls;
-  walls.points = {{0.0, 0.0}, {L, 0.0}, {L, L}, {0.0, L}};
+  walls.points = {{0.0, 0.0}, {W, 0.0}, {W, L}, {0.0, L}};
   walls.closed = true;
   scene.outlines = {walls};
   const Real m = (s.dummy_layers + 1) * s.dx;
-  scene.view = {-m, L + m, -m, L + m};
+  scene.view = {-m, W + m, -m, L + m};
   return scene;
 }
 

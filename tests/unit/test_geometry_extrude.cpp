@@ -113,8 +113,8 @@ TEST(Extrude, TurningBodiesTurnAboutTheAxis) {
 TEST(ScrewChannelGeometry, KernelCompleteNextToWallsAndCornersAcrossThePeriod) {
   ScrewChannelSpec s;
   s.dx = 0.001;
-  s.width = 0.008;
-  s.depth = 0.006;
+  s.width = 0.010;
+  s.depth = 0.009;
   s.length = 0.006;
   const Scene3 sc = screw_channel(s);
   const auto& P = sc.particles;
@@ -140,7 +140,7 @@ TEST(ScrewChannelGeometry, KernelCompleteNextToWallsAndCornersAcrossThePeriod) {
   }
   std::printf("[ geometry ] screw channel: %zu fluid, |sum - lattice| <= %.2e, fluid alone down to %.3f\n", fluid,
               worst, worst_fluid_only);
-  EXPECT_EQ(fluid, 8u * 6u * 6u);
+  EXPECT_EQ(fluid, 10u * 9u * 6u);
   EXPECT_LE(worst, 1e-12);
   // Without the dummies a particle in a corner (an edge along z) would miss over a third of
   // its kernel, so this test can fail.
@@ -186,6 +186,6 @@ TEST(Extrude, BadInputIsRefused) {
   s.helix_angle = 2.0;
   EXPECT_THROW((void)screw_channel(s), std::invalid_argument);
   s = {};
-  s.depth = 0.003;  // three spacings
+  s.depth = 0.008;  // eight spacings
   EXPECT_THROW((void)screw_channel(s), std::invalid_argument);
 }

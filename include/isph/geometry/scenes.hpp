@@ -130,11 +130,12 @@ Scene annulus(const AnnulusSpec& spec);
 inline constexpr int outer_body = 0;
 inline constexpr int inner_body = 1;
 
-/// A closed square box [0, L]^2, completely filled, whose top wall (the lid, body 1)
-/// stays in place and slides along itself with speed U (lid-driven cavity). The fixed
-/// walls (body 0) own the lid's corners.
+/// A closed box [0, W] x [0, L], completely filled, whose top wall (the lid, body 1)
+/// stays in place and slides along itself with speed U (lid-driven cavity: a square,
+/// W = L). The fixed walls (body 0) own the lid's corners.
 struct CavitySpec {
-  Real size = 0.1;
+  Real size = 0.1;   ///< L, the height
+  Real width = 0.0;  ///< W; 0: the size (a square)
   Real lid_speed = 0.01;
   Real rho0 = 1000.0;
   Real dx = 0.0025;

@@ -15,8 +15,9 @@ namespace isph::geometry {
 /// y = H, stays in place and slides along itself at barrel_speed V_b, at helix_angle
 /// theta to the channel: V_bz = V_b cos theta down it, V_bx = V_b sin theta across it.
 /// The flights own the two corners with the barrel, as the cavity's fixed walls own its
-/// lid's. The cross-section is extruded (extrude.hpp), so length must be a whole
-/// multiple of dx, and so must W and H for the lattice to meet the walls.
+/// lid's. The cross-section is the cavity's box (scenes.hpp) extruded (extrude.hpp), so
+/// length must be a whole multiple of dx, and so must W and H, of more than 8 spacings
+/// each, for the lattice to meet the walls.
 struct ScrewChannelSpec {
   Real width = 0.02, depth = 0.01;
   Real length = 0.008;
