@@ -21,14 +21,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "isph/core/error.hpp"
 #include "isph/geometry/box.hpp"
+#include "isph/io/vtk.hpp"
+#include "isph/run/runner.hpp"
 #include "isph/scheme/simulation.hpp"
 
 using namespace isph;
@@ -44,6 +48,8 @@ struct Options {
   double time = 0.0;
   int threads = 0;
   std::string csv;
+  std::string frames;      ///< folder for ParaView frames; empty: none
+  long long frame_every = 20;
 };
 
 // The 2D case's column (1 m wide, 2 m high) and tank (4 m x 3 m), with the depths of
@@ -192,6 +198,35 @@ int run(const Options& o) {
     return exit_diverged;
   };
 
+  // ParaView output (--frames): the particles and the tank's surface every frame_every
+  // steps and at the end, outside the timed work (output_seconds is taken off the loop).
+  double output_seconds = 0.0;
+  std::optional<io::PvdSeries> particle_series, surface_series;
+  const auto write_output = [&] {
+    const auto t0 = Clock::now();
+    char name[32];
+    std::snprintf(name, sizeof name, "%05lld.vtp", static_cast<long long>(sim.steps()));
+    const std::filesystem::path dir(o.frames);
+    write_frame(dir / "frames" / name, sim);
+    particle_series->add(sim.time(), std::string("frames/") + name);
+    for (std::size_t b = 0; b < sc.surfaces.size(); ++b) {
+      const std::string file = "surfaces/" + std::to_string(b) + "-" + name;
+      write_surface(dir / file, sc.surfaces[b], sc.bodies, sim.time());
+      if (b == 0) surface_series->add(sim.time(), file);
+    }
+    output_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  if (!o.frames.empty()) {
+    const std::filesystem::path dir(o.frames);
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "frames", ec);
+    std::filesystem::create_directories(dir / "surfaces", ec);
+    if (ec) throw OutputError("cannot create the --frames folder " + o.frames + ": " + ec.message());
+    particle_series.emplace(dir / "frames.pvd");
+    surface_series.emplace(dir / "tank.pvd");
+    write_output();
+  }
+
   const auto start = Clock::now();
   while (by_time ? sim.time() < end - eps : sim.steps() < o.steps) {
     const Real stable = sim.stable_time_step();
@@ -232,8 +267,10 @@ int run(const Options& o) {
     if (!o.csv.empty())
       rows.push_back({sim.steps(), sim.time(), dt, r.iterations, r.residual, r.converged, r.setups, r.free_surface,
                       r.wall_contacts, seconds});
+    if (!o.frames.empty() && sim.steps() % o.frame_every == 0) write_output();
   }
-  const double loop = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!o.frames.empty() && sim.steps() % o.frame_every != 0) write_output();
+  const double loop = std::chrono::duration<double>(Clock::now() - start).count() - output_seconds;
   const std::int64_t steps = sim.steps();
   const double peak = peak_rss_bytes();
 
@@ -271,6 +308,10 @@ int main(int argc, char** argv) {
       ->excludes(steps);
   app.add_option("--threads", o.threads, "OpenMP threads (default: OpenMP's)")->check(CLI::Range(1, 4096));
   app.add_option("--csv", o.csv, "write one row per step: iterations, residual, AMG set-ups, wall time");
+  app.add_option("--frames", o.frames,
+                 "write ParaView frames into this folder: frames.pvd (particles) and tank.pvd (the tank's "
+                 "surface), untimed");
+  app.add_option("--frame-every", o.frame_every, "steps between frames (default 20)")->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

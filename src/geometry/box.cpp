@@ -148,6 +148,18 @@ Scene3 box_tank(const BoxTankSpec& s) {
       for (int i = 0; i < fx; ++i)
         P.add(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx), Vec3::Zero(), mf, s.rho0, Kind::fluid);
 
+  // The tank's surface: the floor and the side walls up to the rim (two of them with a
+  // periodic depth), on the box's eight corners.
+  Surface3 surface;
+  surface.body = 0;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) surface.points.emplace_back(i * s.width, j * s.depth, k * s.height);
+  // Corner (i, j, k) is point i + 2 j + 4 k.
+  surface.polygons = {{0, 2, 3, 1}, {0, 4, 6, 2}, {1, 3, 7, 5}};  // floor, x = 0, x = width
+  if (!py) surface.polygons.insert(surface.polygons.end(), {{0, 1, 5, 4}, {2, 6, 7, 3}});  // y = 0, y = depth
+  scene.surfaces = {surface};
+
   scene.container.lo = Vec3::Zero();
   scene.container.hi = Vec3(s.width, s.depth, std::numeric_limits<Real>::infinity());
   if (py) {

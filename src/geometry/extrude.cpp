@@ -84,6 +84,22 @@ Scene3 extrude(const Scene& plane, Real dx, Real length, const Periodicity<2>& p
       }
     }
 
+  // Each outline of the section swept along the period: a band of quads per body.
+  for (const auto& o : plane.outlines) {
+    Surface3 band;
+    band.body = o.body;
+    const auto m = static_cast<int>(o.points.size());
+    for (const auto& q : o.points) {
+      band.points.emplace_back(q.x(), q.y(), 0.0);
+      band.points.emplace_back(q.x(), q.y(), length);
+    }
+    const int quads = o.closed && m > 2 ? m : m - 1;
+    for (int k = 0; k < quads; ++k) {
+      const int a = k, b = (k + 1) % m;
+      band.polygons.push_back({2 * a, 2 * b, 2 * b + 1, 2 * a + 1});
+    }
+    if (!band.polygons.empty()) scene.surfaces.push_back(std::move(band));
+  }
   scene.section = plane.container;
   const Real inf = std::numeric_limits<Real>::infinity();
   scene.container.lo = Vec3(-inf, -inf, 0.0);

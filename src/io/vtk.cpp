@@ -160,8 +160,14 @@ bool find_attribute(std::string_view element, std::string_view name, std::string
 
 }  // namespace
 
-void write_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& points,
-               const std::vector<VtkRealArray>& reals, const std::vector<VtkIntArray>& ints) {
+namespace {
+
+/// One PolyData piece: the points, their point data, and cells of one kind ("Verts" or
+/// "Polys") given as VTK's connectivity and offsets arrays.
+void write_polydata(const fs::path& path, const std::vector<std::array<double, 3>>& points,
+                    const std::vector<VtkRealArray>& reals, const std::vector<VtkIntArray>& ints,
+                    const std::string& cell_kind, const std::vector<std::int64_t>& connectivity,
+                    const std::vector<std::int64_t>& offsets) {
   const std::size_t n = points.size();
   check_arrays(n, reals, ints);
 
@@ -176,17 +182,8 @@ void write_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& p
   coordinates.reserve(3 * n);
   for (const auto& p : points) coordinates.insert(coordinates.end(), p.begin(), p.end());
   const Block point_block = real_block("Points", 3, coordinates.data(), coordinates.size());
-
-  // One vertex cell per point: without cells ParaView loads the points but its
-  // default Surface representation draws nothing.
-  std::vector<std::int64_t> connectivity(n);
-  std::vector<std::int64_t> offsets(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    connectivity[i] = static_cast<std::int64_t>(i);
-    offsets[i] = static_cast<std::int64_t>(i + 1);
-  }
-  const Block connectivity_block = int_block("connectivity", connectivity.data(), n);
-  const Block offsets_block = int_block("offsets", offsets.data(), n);
+  const Block connectivity_block = int_block("connectivity", connectivity.data(), connectivity.size());
+  const Block offsets_block = int_block("offsets", offsets.data(), offsets.size());
 
   // Offsets count from the byte after the '_' marker; each array there is its
   // UInt64 byte count followed by the bytes.
@@ -197,23 +194,24 @@ void write_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& p
     return text;
   };
 
-  const std::string count = std::to_string(n);
+  const std::string cells = std::to_string(offsets.size());
+  const bool verts = cell_kind == "Verts";
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
   xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   xml += "  <PolyData>\n";
-  xml += "    <Piece NumberOfPoints=\"" + count + "\" NumberOfVerts=\"" + count +
-         "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  xml += "    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfVerts=\"" + (verts ? cells : "0") +
+         "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (verts ? "0" : cells) + "\">\n";
   xml += "      <PointData>\n";
   for (const auto& block : point_data) xml += element(block);
   xml += "      </PointData>\n";
   xml += "      <Points>\n";
   xml += element(point_block);
   xml += "      </Points>\n";
-  xml += "      <Verts>\n";
+  xml += "      <" + cell_kind + ">\n";
   xml += element(connectivity_block);
   xml += element(offsets_block);
-  xml += "      </Verts>\n";
+  xml += "      </" + cell_kind + ">\n";
   xml += "    </Piece>\n";
   xml += "  </PolyData>\n";
   xml += "  <AppendedData encoding=\"raw\">\n   _";
@@ -229,6 +227,39 @@ void write_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& p
   xml += tail;
 
   write_file_atomic(path, xml);
+}
+
+}  // namespace
+
+void write_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& points,
+               const std::vector<VtkRealArray>& reals, const std::vector<VtkIntArray>& ints) {
+  // One vertex cell per point: without cells ParaView loads the points but its
+  // default Surface representation draws nothing.
+  const std::size_t n = points.size();
+  std::vector<std::int64_t> connectivity(n);
+  std::vector<std::int64_t> offsets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    connectivity[i] = static_cast<std::int64_t>(i);
+    offsets[i] = static_cast<std::int64_t>(i + 1);
+  }
+  write_polydata(path, points, reals, ints, "Verts", connectivity, offsets);
+}
+
+void write_polygons_vtp(const fs::path& path, const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<std::int64_t>>& polygons) {
+  std::vector<std::int64_t> connectivity, offsets;
+  offsets.reserve(polygons.size());
+  for (const auto& poly : polygons) {
+    if (poly.size() < 3) throw std::invalid_argument("write_polygons_vtp: a polygon needs 3 points or more");
+    for (const auto k : poly) {
+      if (k < 0 || static_cast<std::size_t>(k) >= points.size())
+        throw std::invalid_argument("write_polygons_vtp: a polygon names point " + std::to_string(k) + " of " +
+                                    std::to_string(points.size()));
+      connectivity.push_back(k);
+    }
+    offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
+  }
+  write_polydata(path, points, {}, {}, "Polys", connectivity, offsets);
 }
 
 PvdSeries::PvdSeries(fs::path pvd_path) : path_(std::move(pvd_path)) {}

@@ -137,15 +137,16 @@ Real fluid_volume(const Particles<2>& p) {
 // A frame lists the particles in increasing id, whatever their order in the simulation
 // (Simulation::reorder_particles renumbers them): point k of every frame of a run is the
 // same particle, as in a run without reordering.
-void write_frame(const std::filesystem::path& file, const Simulation<2>& sim) {
-  const Particles<2>& p = sim.particles();
+template <int D>
+void write_frame(const std::filesystem::path& file, const Simulation<D>& sim) {
+  const Particles<D>& p = sim.particles();
   const std::size_t n = p.size();
   const auto by_id = p.by_id();
   std::vector<std::array<double, 3>> pts(n);
   io::VtkRealArray speed{"speed", 1, std::vector<double>(n)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
-    pts[k] = {p.x[i].x(), p.x[i].y(), 0.0};
+    pts[k] = {p.x[i].x(), p.x[i].y(), D == 3 ? p.x[i][D - 1] : 0.0};
     speed.values[k] = p.v[i].norm();
   }
   // The particles' fields with the output role (Particles::for_each_field), and the
@@ -158,6 +159,26 @@ void write_frame(const std::filesystem::path& file, const Simulation<2>& sim) {
   // Then the viscous stage's (a generalized-Newtonian fluid's viscosity and shear rate).
   io::append_point_data(sim.viscous_term(), by_id, reals, ints);
   io::write_vtp(file, pts, reals, ints);
+}
+
+template void write_frame(const std::filesystem::path&, const Simulation<2>&);
+template void write_frame(const std::filesystem::path&, const Simulation<3>&);
+
+void write_surface(const std::filesystem::path& file, const geometry::Surface3& surface,
+                   const std::vector<BodyOf<3>>& bodies, Real t) {
+  if (surface.body >= static_cast<int>(bodies.size()))
+    throw std::invalid_argument("write_surface: the surface's body " + std::to_string(surface.body) +
+                                " is not one of the scene's " + std::to_string(bodies.size()));
+  std::vector<std::array<double, 3>> pts;
+  pts.reserve(surface.points.size());
+  for (const auto& x0 : surface.points) {
+    const Vec3 x = surface.body < 0 ? x0 : bodies[static_cast<std::size_t>(surface.body)].position_at(x0, t);
+    pts.push_back({x.x(), x.y(), x.z()});
+  }
+  std::vector<std::vector<std::int64_t>> polys;
+  polys.reserve(surface.polygons.size());
+  for (const auto& poly : surface.polygons) polys.emplace_back(poly.begin(), poly.end());
+  io::write_polygons_vtp(file, pts, polys);
 }
 
 namespace {

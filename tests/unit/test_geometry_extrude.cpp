@@ -189,3 +189,43 @@ TEST(Extrude, BadInputIsRefused) {
   s.depth = 0.008;  // eight spacings
   EXPECT_THROW((void)screw_channel(s), std::invalid_argument);
 }
+
+// The bodies' surfaces for ParaView: the box tank's floor and walls on its eight corners
+// (three faces with a periodic depth), and an extruded outline as a closed band of quads.
+TEST(Surfaces, BoxFacesAndExtrudedBands) {
+  BoxTankSpec b;
+  b.dx = 0.01;
+  b.width = 0.1;
+  b.depth = 0.08;
+  b.height = 0.09;
+  b.fill_width = 0.05;
+  b.fill_depth = 0.08;
+  b.fill_height = 0.04;
+  const auto box = box_tank(b);
+  ASSERT_EQ(box.surfaces.size(), 1u);
+  EXPECT_EQ(box.surfaces[0].body, 0);
+  EXPECT_EQ(box.surfaces[0].points.size(), 8u);
+  EXPECT_EQ(box.surfaces[0].polygons.size(), 5u);
+  for (const auto& q : box.surfaces[0].polygons) {
+    // Each face is a rectangle of the box: its four corners share one coordinate.
+    ASSERT_EQ(q.size(), 4u);
+    int shared = 0;
+    for (int d = 0; d < 3; ++d) {
+      bool same = true;
+      for (const int k : q) same = same && box.surfaces[0].points[static_cast<std::size_t>(k)][d] ==
+                                                box.surfaces[0].points[static_cast<std::size_t>(q[0])][d];
+      shared += same;
+    }
+    EXPECT_EQ(shared, 1);
+  }
+  b.periodic_depth = true;
+  EXPECT_EQ(box_tank(b).surfaces[0].polygons.size(), 3u);
+
+  CavitySpec c;
+  c.size = 0.02;
+  c.dx = 0.001;
+  const auto sc = extrude(cavity(c), c.dx, 6 * c.dx);
+  ASSERT_EQ(sc.surfaces.size(), 1u);  // the cavity's one closed outline
+  EXPECT_EQ(sc.surfaces[0].polygons.size(), 4u);
+  for (const auto& p : sc.surfaces[0].points) EXPECT_TRUE(p.z() == 0.0 || p.z() == 6 * c.dx);
+}

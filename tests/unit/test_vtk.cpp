@@ -21,7 +21,9 @@
 
 #include "isph/core/error.hpp"
 #include "isph/io/checkpoint.hpp"
+#include "isph/geometry/extrude.hpp"
 #include "isph/particles/particles.hpp"
+#include "isph/run/runner.hpp"
 
 namespace fs = std::filesystem;
 using isph::io::PvdSeries;
@@ -274,6 +276,79 @@ TEST_F(VtkTest, FrameRoundTripsExactly) {
 
   // Nothing but the frame in the directory: no temporary left behind.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+// A surface: the points and polygon cells round-trip, and a bad polygon is refused.
+TEST_F(VtkTest, PolygonsRoundTrip) {
+  const std::vector<std::array<double, 3>> points{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1}};
+  const fs::path file = dir_ / "surface.vtp";
+  isph::io::write_polygons_vtp(file, points, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}});
+  const ParsedVtp vtp = parse_vtp(file);
+  EXPECT_EQ(vtp.points, 5U);
+  EXPECT_NE(vtp.header.find("NumberOfVerts=\"0\""), std::string::npos);
+  EXPECT_NE(vtp.header.find("NumberOfPolys=\"3\""), std::string::npos);
+  EXPECT_NE(vtp.header.find("<Polys>"), std::string::npos);
+  EXPECT_EQ(vtp.arrays.at("connectivity").ints(), (std::vector<std::int64_t>{0, 3, 2, 1, 0, 1, 4, 1, 2, 4}));
+  EXPECT_EQ(vtp.arrays.at("offsets").ints(), (std::vector<std::int64_t>{4, 7, 10}));
+  std::vector<double> flat;
+  for (const auto& q : points) flat.insert(flat.end(), q.begin(), q.end());
+  EXPECT_TRUE(same_bits(vtp.arrays.at("Points").doubles(), flat));
+  EXPECT_THROW(isph::io::write_polygons_vtp(dir_ / "bad.vtp", points, {{0, 1}}), std::invalid_argument);
+  EXPECT_THROW(isph::io::write_polygons_vtp(dir_ / "bad.vtp", points, {{0, 1, 5}}), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir_ / "bad.vtp"));
+}
+
+// The extruded annulus: its frame holds 3D points (z across the period), and the inner
+// cylinder's surface is written turned to its pose.
+TEST_F(VtkTest, ThreeDimensionalFrameAndTurnedSurface) {
+  isph::geometry::AnnulusSpec a;
+  a.dx = 0.004;
+  a.inner_radius = 0.025;
+  a.outer_radius = 0.05;
+  a.inner_omega = 2.0;
+  const auto scene = isph::geometry::extrude(isph::geometry::annulus(a), a.dx, 8 * a.dx);
+  isph::SchemeSettingsOf<3> s;
+  s.dx = a.dx;
+  s.periodic = scene.periodic;
+  s.gravity = isph::Vec3::Zero();
+  const isph::Simulation<3> sim(scene.particles, scene.bodies, s);
+  const fs::path frame = dir_ / "frame.vtp";
+  isph::write_frame(frame, sim);
+  const ParsedVtp vtp = parse_vtp(frame);
+  ASSERT_EQ(vtp.points, scene.particles.size());
+  const auto xyz = vtp.arrays.at("Points").doubles();
+  double zmin = 1e9, zmax = -1e9;
+  for (std::size_t k = 0; k < vtp.points; ++k) {
+    zmin = std::min(zmin, xyz[3 * k + 2]);
+    zmax = std::max(zmax, xyz[3 * k + 2]);
+  }
+  EXPECT_EQ(zmin, 0.0);  // the wall rows start at z = 0
+  EXPECT_NEAR(zmax, 8 * a.dx - 0.5 * a.dx, 1e-12);
+  // The outlines become two bands of quads; the inner one (body 1 turns, but its outline
+  // is drawn fixed, body -1, as in 2D) written at t = 0.25 s.
+  ASSERT_EQ(scene.surfaces.size(), 2u);
+  for (const auto& band : scene.surfaces) {
+    EXPECT_EQ(band.points.size(), 2 * band.polygons.size());  // a closed band
+    for (const auto& q : band.polygons) EXPECT_EQ(q.size(), 4u);
+  }
+  const fs::path file = dir_ / "inner.vtp";
+  isph::write_surface(file, scene.surfaces[1], scene.bodies, 0.25);
+  const ParsedVtp surface = parse_vtp(file);
+  EXPECT_EQ(surface.points, scene.surfaces[1].points.size());
+  EXPECT_NE(surface.header.find("NumberOfPolys=\"" + std::to_string(scene.surfaces[1].polygons.size()) + "\""),
+            std::string::npos);
+  // A surface on a turning body is turned: body 1 of the scene at a quarter of a radian.
+  isph::geometry::Surface3 on_body = scene.surfaces[1];
+  on_body.body = isph::geometry::inner_body;
+  isph::write_surface(file, on_body, scene.bodies, 0.125);  // 2 rad/s x 0.125 s
+  const auto turned = parse_vtp(file).arrays.at("Points").doubles();
+  const isph::Vec3 x0 = on_body.points[0];
+  const double c = std::cos(0.25), sn = std::sin(0.25);
+  EXPECT_NEAR(turned[0], c * x0.x() - sn * x0.y(), 1e-15);
+  EXPECT_NEAR(turned[1], sn * x0.x() + c * x0.y(), 1e-15);
+  EXPECT_EQ(turned[2], x0.z());
+  on_body.body = 7;
+  EXPECT_THROW(isph::write_surface(file, on_body, scene.bodies, 0.0), std::invalid_argument);
 }
 
 TEST_F(VtkTest, EmptyFrameIsValid) {

@@ -37,8 +37,17 @@ struct BoxRegion {
   }
 };
 
+/// A body's wall surface for ParaView: polygons (lists of point indices) over points in
+/// the body's own frame, its position at t = 0; body -1 is fixed in space. The 3D
+/// counterpart of the 2D Outline.
+struct Surface3 {
+  int body = -1;
+  std::vector<Vec3> points;
+  std::vector<std::vector<int>> polygons;
+};
+
 /// A 3D scene, as the 2D Scene holds one: particles, bodies with their motion laws, the
-/// container.
+/// container, the bodies' surfaces.
 struct Scene3 {
   Particles<3> particles;
   std::vector<BodyOf<3>> bodies;
@@ -47,6 +56,7 @@ struct Scene3 {
   /// which may turn with its body; the box `container` then bounds it and the period.
   std::optional<Container> section;
   Periodicity<3> periodic;  ///< the scene's periodic axes, for SchemeSettingsOf<3>
+  std::vector<Surface3> surfaces;
 
   /// True if x lies inside the container at time t (and in its section, if extruded).
   [[nodiscard]] bool contains(const Vec3& x, Real t) const {

@@ -31,6 +31,12 @@ struct VtkIntArray {
 void write_vtp(const std::filesystem::path& path, const std::vector<std::array<double, 3>>& points,
                const std::vector<VtkRealArray>& reals, const std::vector<VtkIntArray>& ints);
 
+/// Writes a surface atomically: polygons over the points, each a list of point indices
+/// (at least three, counter-clockwise seen from outside). Throws std::invalid_argument for
+/// a bad polygon and isph::OutputError when the file cannot be written.
+void write_polygons_vtp(const std::filesystem::path& path, const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<std::int64_t>>& polygons);
+
 /// Appends a point-data array for every field of `owner` (anything with for_each_field)
 /// that has the field_output role, in the owner's order of its fields, under the field's
 /// output name; point k holds the value of index order[k]. A floating-point field becomes

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "isph/case/case.hpp"
+#include "isph/geometry/box.hpp"
 #include "isph/io/parameters.hpp"
 #include "isph/scheme/simulation.hpp"
 
@@ -81,7 +82,16 @@ Real fluid_volume(const Particles<2>& p);
 
 /// One frame of run_case's output (a .vtp file, particles in id order): the particles'
 /// output fields with the speed after the velocity, then the viscous stage's (a
-/// shear-dependent viscosity's `viscosity` and `shear_rate`). Throws isph::OutputError.
-void write_frame(const std::filesystem::path& file, const Simulation<2>& sim);
+/// shear-dependent viscosity's `viscosity` and `shear_rate`). D = 2 or 3 (a 2D run's points
+/// have z = 0). Throws isph::OutputError.
+template <int D>
+void write_frame(const std::filesystem::path& file, const Simulation<D>& sim);
+
+/// A body's surface (geometry::Surface3) at time t, turned and moved to the pose its
+/// body's position law gives it then, as a .vtp file of polygons. Throws
+/// std::invalid_argument for a body the scene lacks, isph::OutputError when the file
+/// cannot be written.
+void write_surface(const std::filesystem::path& file, const geometry::Surface3& surface,
+                   const std::vector<BodyOf<3>>& bodies, Real t);
 
 }  // namespace isph
