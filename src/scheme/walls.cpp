@@ -245,6 +245,7 @@ BodyLoad<D> WallModel<D>::load_on_body(int body, const Vec<D>& centre, const Par
   load_f_.resize(n);
   load_tq_.resize(n);
   load_tqv_.resize(n);
+  load_pw_.resize(n);
   const bool extrapolated = s.viscous_wall == ViscousWall::extrapolated;
   const auto ni = static_cast<std::int64_t>(n);
   // The pairs of the last step, with its geometry (the pair cache): the forces the fluid
@@ -255,6 +256,7 @@ BodyLoad<D> WallModel<D>::load_on_body(int body, const Vec<D>& centre, const Par
   for (std::int64_t i = 0; i < ni; ++i) {
     Vec<D> f = Vec<D>::Zero();
     Spin<D> tq = Dim<D>::zero_spin(), tqv = Dim<D>::zero_spin();
+    Real pw = 0.0;
     if (is_fluid[i]) {
       for (auto e = nl.begin(i); e < nl.end(i); ++e) {
         const auto j = static_cast<std::size_t>(nl.indices[e]);
@@ -272,6 +274,7 @@ BodyLoad<D> WallModel<D>::load_on_body(int body, const Vec<D>& centre, const Par
                                                  extrapolated ? offset_[e] : Vec<D>(Vec<D>::Zero()), eta);
         const Vec<D> on_body = -(on_i_pressure + on_i_visc);
         f += on_body;
+        pw -= on_body.dot(p.v[j]);  // a boundary particle carries its body's velocity
         tq += Dim<D>::moment(Vec<D>(p.x[j] - centre), on_body);
         tqv -= Dim<D>::moment(Vec<D>(p.x[j] - centre), on_i_visc);
       }
@@ -279,11 +282,13 @@ BodyLoad<D> WallModel<D>::load_on_body(int body, const Vec<D>& centre, const Par
     load_f_[i] = f;
     load_tq_[i] = tq;
     load_tqv_[i] = tqv;
+    load_pw_[i] = pw;
   }
   for (std::size_t i = 0; i < n; ++i) {
     load.force += load_f_[i];
     load.torque += load_tq_[i];
     load.viscous_torque += load_tqv_[i];
+    load.power += load_pw_[i];
   }
   if (s.viscous_operator == ViscousOperator::morris) add_transpose_traction(body, centre, p, nl, s, eta, load);
   return load;
@@ -326,6 +331,7 @@ void WallModel<D>::add_transpose_traction(int body, const Vec<D>& centre, const 
     load.force += on_body;
     load.torque += tq;
     load.viscous_torque += tq;
+    load.power -= on_body.dot(p.v[w]);
   }
 }
 

@@ -123,4 +123,25 @@ TEST(RotatingWalls, TorqueOfTheExactCouetteFieldOnTheInnerCylinder) {
   const auto outer = sim.load_on_body(geometry::outer_body, Vec2::Zero());
   std::printf("outer wall: torque %.6g N (exact %.6g)\n", outer.torque, -exact);
   EXPECT_NEAR(outer.torque / -exact, 1.0, 0.03);
+  // The drive's power: the pair forces on the body against its particles' velocities
+  // Omega x r, so -Omega T for a rigid rotation about the load's centre, and positive (the
+  // cylinder works on the fluid); a wall at rest takes none.
+  EXPECT_GT(load.power, 0.0);
+  EXPECT_NEAR(load.power, -W * load.torque, 1e-12 * std::abs(load.power));
+  EXPECT_EQ(outer.power, 0.0);
+}
+
+// A sliding lid's power is -F . U: the cavity's lid at the first step from rest.
+TEST(RotatingWalls, SlidingLidPowerIsItsForceAgainstItsVelocity) {
+  geometry::CavitySpec spec;
+  spec.size = 0.02;
+  spec.dx = 0.001;
+  spec.lid_speed = 0.01;
+  const auto scene = geometry::cavity(spec);
+  Simulation<2> sim(scene.particles, scene.bodies, closed_settings(spec.dx));
+  (void)sim.advance(1e-3);
+  const auto lid = sim.load_on_body(geometry::lid_body, Vec2::Zero());
+  EXPECT_GT(lid.power, 0.0);
+  EXPECT_NEAR(lid.power, -lid.force.x() * spec.lid_speed, 1e-12 * lid.power);
+  EXPECT_EQ(sim.load_on_body(0, Vec2::Zero()).power, 0.0);
 }

@@ -26,6 +26,10 @@ struct BodyLoad {
   Vec<D> force = Vec<D>::Zero();
   Spin<D> torque = Dim<D>::zero_spin();
   Spin<D> viscous_torque = Dim<D>::zero_spin();  ///< the part of torque from the viscous pair forces
+  /// The rate of work the body does on the fluid [W, per unit depth in 2D]: minus the sum
+  /// of each pair force on the body dotted with the body's velocity at the boundary
+  /// particle, -(F . V + T . Omega) for a rigid law; the power its drive delivers.
+  Real power = 0.0;
 };
 
 template <int D>
@@ -140,6 +144,7 @@ class WallModel {
   // Per-particle parts of load_on_body (a query between steps, so its scratch is mutable).
   mutable std::vector<Vec<D>> load_f_;
   mutable std::vector<Spin<D>> load_tq_, load_tqv_;
+  mutable std::vector<Real> load_pw_;
 };
 
 }  // namespace isph
