@@ -151,6 +151,7 @@ struct Track {
   std::vector<Shape> at;  ///< at each of the angles asked
   int steps = 0, failed = 0;
   std::size_t outside = 0;  ///< fluid particle-steps outside the tank
+  std::size_t contacts = 0;  ///< unilateral wall contacts of the surface, summed over the steps
   Real depth = 0.0;         ///< the furthest a fluid particle went beyond the tank's walls [m]
   std::size_t particles = 0;
   double seconds = 0.0;
@@ -177,6 +178,7 @@ Track run(Simulation<D>& sim, const std::vector<Real>& times, const geometry::Re
       const auto rep = sim.advance(std::min(sim.stable_time_step(), t_end - sim.time()));
       ++r.steps;
       r.failed += !rep.converged;
+      r.contacts += rep.surface_contacts;
       const auto& P = sim.particles();
       const Real a = turn.angle(sim.time()), c = std::cos(-a), sn = std::sin(-a);
       for (std::size_t i = 0; i < P.size(); ++i) {
@@ -255,12 +257,15 @@ TEST(LongRevolvingTank3d, SurfaceAndCentroidFollowThe2dRun) {
   const Track r3 = run(sim3, times, g, turn);
 
   for (const auto& [name, r] : {std::pair{"2D", &r2}, std::pair{"3D", &r3}})
-    std::printf("[ tank3d ] %s, dx = Rr/%.0f: %zu fluid of %zu particles, %d steps, %d failed solves; fluid "
-                "particle-steps outside the tank %zu, the furthest %.4f dx; %.1f s\n",
-                name, tank_depth / dx, r->at.front().fluid, r->particles, r->steps, r->failed, r->outside,
+    std::printf("[ tank3d ] %s, dx = Rr/%.0f: %zu fluid of %zu particles, %d steps, %d failed solves, %zu "
+                "surface contacts; fluid particle-steps outside the tank %zu, the furthest %.4f dx; %.1f s\n",
+                name, tank_depth / dx, r->at.front().fluid, r->particles, r->steps, r->failed, r->contacts, r->outside,
                 r->depth / dx, r->seconds);
   EXPECT_EQ(r2.failed, 0);
   EXPECT_EQ(r3.failed, 0);
+  // The case's unilateral wall contacts act in both runs.
+  EXPECT_GT(r2.contacts, 0u);
+  EXPECT_GT(r3.contacts, 0u);
   ASSERT_EQ(r3.at.front().fluid, 8 * r2.at.front().fluid);  // each plane holds the 2D fluid
 
   for (std::size_t k = 0; k < alphas.size(); ++k) {
