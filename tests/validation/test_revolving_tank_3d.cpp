@@ -35,7 +35,7 @@ namespace {
 constexpr Real tank_depth = 0.05, dx = tank_depth / 25.0;
 // The case's turning speed, clockwise, started impulsively (ramp_time = 0).
 constexpr Real omega = -1.5;
-// Angular bins across the tank's opening for the surface's mean radius.
+// Angular bins across the tank's opening for the surface's level.
 constexpr int surface_bins = 8;
 
 /// The scheme keys of cases/revolving-tank/case.toml, with the case layer's departures
