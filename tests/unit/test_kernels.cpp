@@ -144,6 +144,46 @@ TYPED_TEST(KernelTest, LatticeSumIsOneWithinLatticeError) {
   EXPECT_NEAR(err[1], err[0], 1e-10);
 }
 
+// The Laplacian of Eq. 12's pair form (Brookshaw 1985; Morris, Fox & Zhu 1997),
+// 2 sum_j V_j (f_i - f_j) r_ij . grad_i W_ij / r_ij^2, applied to f = x^2 on the lattice
+// at its point x_i = 0: the continuous integral gives exactly 2 in any dimension; the
+// lattice gives 2 (1 + e) with a quadrature error e that depends on h/dx only, so at a
+// fixed h/dx it does not shrink with dx, and it differs between 2D and 3D (the viscous
+// flux and torque at a wall carry it: docs/validation.md, "3D: Taylor-Couette flow").
+TYPED_TEST(KernelTest, PairLaplacianOfAQuadraticOnTheLattice) {
+  constexpr int D = dim_of<TypeParam>;
+  Real factor[2];
+  const Real dxs[2] = {0.01, 0.005};
+  for (int c = 0; c < 2; ++c) {
+    const Real dx = dxs[c];
+    const TypeParam k{1.3 * dx};
+    const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
+    const Real V = std::pow(dx, D);
+    Real lap = 0.0;
+    auto visit = [&](const Vec<D>& xj) {
+      const Vec<D> rij = -xj;
+      const Real r = rij.norm();
+      if (r == 0.0) return;
+      lap += 2.0 * V * (0.0 - xj[0] * xj[0]) * rij.dot(isph::grad_W<TypeParam, D>(k, rij, r)) / (r * r);
+    };
+    if constexpr (D == 2) {
+      for (int a = -n; a <= n; ++a)
+        for (int b = -n; b <= n; ++b) visit(Vec<2>(a * dx, b * dx));
+    } else {
+      for (int a = -n; a <= n; ++a)
+        for (int b = -n; b <= n; ++b)
+          for (int cc = -n; cc <= n; ++cc) visit(Vec<3>(a * dx, b * dx, cc * dx));
+    }
+    factor[c] = lap / 2.0;
+  }
+  std::printf("[ kernels  ] %s, h = 1.3 dx: pair Laplacian of x^2 / exact = %.5f\n",
+              KernelNames::GetName<TypeParam>(0).c_str(), factor[0]);
+  // A wrong sign, factor or kernel derivative misses by O(1); the quadrature error of a
+  // kernel with 1.3 points per h is a few per cent at most.
+  EXPECT_NEAR(factor[0], 1.0, 0.03);
+  EXPECT_NEAR(factor[1], factor[0], 1e-10);  // h/dx alone sets it
+}
+
 TYPED_TEST(KernelTest, LatticeSumImprovesWithMoreNeighbours) {
   // A larger h/dx means more neighbours and a smaller lattice error. Measured |sum - 1|
   // at h/dx = 1.3 -> 2.0: CS2 5.3e-5 -> 4.2e-5, CS3 2.7e-3 -> 7.9e-5,

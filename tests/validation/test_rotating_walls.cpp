@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "isph/geometry/extrude.hpp"
 #include "isph/geometry/scenes.hpp"
 #include "isph/scheme/simulation.hpp"
 
@@ -144,4 +145,55 @@ TEST(RotatingWalls, SlidingLidPowerIsItsForceAgainstItsVelocity) {
   EXPECT_GT(lid.power, 0.0);
   EXPECT_NEAR(lid.power, -lid.force.x() * spec.lid_speed, 1e-12 * lid.power);
   EXPECT_EQ(sim.load_on_body(0, Vec2::Zero()).power, 0.0);
+}
+
+// The same exact field on the annulus extruded along its axis (8 spacings, periodic): the
+// 3D load per unit length against the 2D one. No time step is taken, so the difference is
+// the operators' alone: Eq. 12's pair form on the cubic lattice against the square one
+// (KernelTest.PairLaplacianOfAQuadraticOnTheLattice: its quadrature factor at h = 1.3 dx
+// differs between 2D and 3D and does not shrink with dx).
+TEST(RotatingWalls, TorqueOfTheExactCouetteFieldInThreeDimensions) {
+  geometry::AnnulusSpec spec;
+  spec.dx = (spec.outer_radius - spec.inner_radius) / 16.0;
+  const auto plane = geometry::annulus(spec);
+  const Real R1 = spec.inner_radius, R2 = spec.outer_radius, W = spec.inner_omega;
+  const Real A = -W * R1 * R1 / (R2 * R2 - R1 * R1), B = W * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+  const Real length = 8 * spec.dx;
+  const auto scene = geometry::extrude(plane, spec.dx, length);
+  SchemeSettingsOf<3> s;
+  s.rho0 = 1000.0;
+  s.mu = 0.1;
+  s.gravity = Vec3::Zero();
+  s.dx = spec.dx;
+  s.free_surface_threshold = 0.0;
+  s.viscous_wall = ViscousWall::extrapolated;
+  s.viscous_wall_beta_max = 4.0;
+  s.periodic = scene.periodic;
+  Simulation<3> sim(scene.particles, scene.bodies, s);
+  auto& P = sim.particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.kind[i] != Kind::fluid) continue;
+    const Real r = std::hypot(P.x[i].x(), P.x[i].y());
+    P.v[i] = (A + B / (r * r)) * Vec3(-P.x[i].y(), P.x[i].x(), 0.0);
+  }
+  sim.update_neighbors();
+  const auto load = sim.load_on_body(geometry::inner_body, Vec3::Zero());
+  Simulation<2> flat(plane.particles, plane.bodies, closed_settings(spec.dx));
+  auto& Q = flat.particles();
+  for (std::size_t i = 0; i < Q.size(); ++i) {
+    if (Q.kind[i] != Kind::fluid) continue;
+    const Real r = Q.x[i].norm();
+    Q.v[i] = (A + B / (r * r)) * Vec2(-Q.x[i].y(), Q.x[i].x());
+  }
+  flat.update_neighbors();
+  const Real t2 = flat.load_on_body(geometry::inner_body, Vec2::Zero()).torque;
+  const Real exact = -4.0 * pi * s.mu * B, t3 = load.torque.z() / length;
+  std::printf("exact Couette field, gap/16: torque per unit length 3D %.6g N (%+.2f %%), 2D %.6g N (%+.2f %%)\n", t3,
+              100.0 * (t3 / exact - 1.0), t2, 100.0 * (t2 / exact - 1.0));
+  // Only the axial torque: the field does not vary along z.
+  EXPECT_LT(std::hypot(load.torque.x(), load.torque.y()), 1e-6 * std::abs(load.torque.z()));  // round-off
+  EXPECT_NEAR(t3 / exact, 1.0, 0.03);
+  EXPECT_NEAR(t3 / t2, 1.0, 0.015);
+  EXPECT_GT(load.power, 0.0);
+  EXPECT_NEAR(load.power, -W * load.torque.z(), 1e-12 * load.power);
 }
