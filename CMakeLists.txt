@@ -47,6 +47,10 @@ add_subdirectory(apps/isph)
 # cmake --install: the tool, the libraries, the headers and the CMake package isph.
 include(cmake/install.cmake)
 
+# Every test (tests/, bench/) runs with OpenMP's passive wait: `ctest -j2` runs two tests of
+# two threads each on the two cores, and threads that spin at a barrier take the core the
+# other test's threads need (small cases then ran many times slower than alone).
+set(ISPH_TEST_ENVIRONMENT "OMP_WAIT_POLICY=passive")
 if(ISPH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -16,5 +16,5 @@ if(ISPH_BUILD_TESTS)
   add_test(NAME cli.dam_break_3d COMMAND ${CMAKE_COMMAND}
     -DBENCH=$<TARGET_FILE:isph_dam_break_3d> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/dam_break_3d_work
     -P ${PROJECT_SOURCE_DIR}/tests/cli_dam_break_3d.cmake)
-  set_tests_properties(cli.dam_break_3d PROPERTIES LABELS cli TIMEOUT 120)
+  set_tests_properties(cli.dam_break_3d PROPERTIES ENVIRONMENT ${ISPH_TEST_ENVIRONMENT} LABELS cli TIMEOUT 120)
 endif()
