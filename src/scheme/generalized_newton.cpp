@@ -73,13 +73,8 @@ typename GeneralizedBackwardEuler<D>::Norms GeneralizedBackwardEuler<D>::evaluat
   // The boundary velocities of the assembly are the bodies' at the new time (those of p.v,
   // as in the Picard iterations).
   system.assemble(in.pairs, eta, dt, p.v, p.m, in.rho_op, in.nl, in.is_fluid, in.beta, in.offset);
-  const auto n = static_cast<std::int64_t>(p.size());
-  rhs.resize(p.size());
   // v^n + dt (t + a): the transpose term and the imposed pressure gradient's acceleration.
-  const Vec<D> a = in.s.imposed_acceleration();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i)
-    rhs[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * ((transpose_ ? transpose[i] : Vec<D>::Zero()) + a)) : p.v[i];
+  fill_implicit_rhs<D>(in, dt, transpose_ ? &transpose : nullptr, rhs);
   const auto scales = system.residual(rhs, v, residual);
   return {residual.norm(), scales.rhs, scales.viscous};
 }

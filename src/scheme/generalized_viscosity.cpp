@@ -106,7 +106,6 @@ template <int D>
 void GeneralizedBackwardEuler<D>::iterate_picard(const ViscousInputs<D>& in, Real dt, std::vector<Vec<D>>& v_star,
                                                  StepReport& report) {
   const auto& p = in.p;
-  const auto n = static_cast<std::int64_t>(p.size());
   update_viscosity(in, p.v);
   report.viscous_iterations = 0;
   report.viscous_converged = true;
@@ -119,19 +118,11 @@ void GeneralizedBackwardEuler<D>::iterate_picard(const ViscousInputs<D>& in, Rea
     // the last iterate (its eta and its velocity gradient): at the fixed point the step is
     // backward Euler of div(2 eta D), up to a gradient that the projection takes up. Without
     // it, v^n itself, as before.
-    // The imposed pressure gradient's acceleration a goes inside as well, as in
+    // The imposed pressure gradient's acceleration goes inside as well, as in
     // BackwardEulerMorris.
-    const Vec<D> a = in.s.imposed_acceleration();
-    const bool shifted = transpose_ || !a.isZero(0.0);
-    if (shifted) {
-      rhs_.resize(p.size());
-#pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < n; ++i)
-        rhs_[i] = in.is_fluid[i] ? Vec<D>(p.v[i] + dt * ((transpose_ ? transpose_acc_[i] : Vec<D>::Zero()) + a))
-                                 : p.v[i];
-    }
+    const auto& b = implicit_rhs<D>(in, dt, transpose_ ? &transpose_acc_ : nullptr, rhs_);
     // Each solve starts from the last iterate: near the fixed point it is nearly the answer.
-    const auto res = system_.solve(shifted ? rhs_ : p.v, v_star, in.s.viscous_solver);
+    const auto res = system_.solve(b, v_star, in.s.viscous_solver);
     report.viscous_iterations += res.iterations;
     report.viscous_residual = res.residual;  // the last solve's: the one v~ comes from
     report.viscous_converged = report.viscous_converged && res.converged;

@@ -41,7 +41,7 @@ void BackwardEulerMorris<D>::predict(const ViscousInputs<D>& in, Real dt, std::v
   const auto& p = in.p;
   std::copy(p.v.begin(), p.v.end(), v_star.begin());
   system.assemble(in.pairs, in.s.mu, dt, p.v, p.m, in.rho_op, in.nl, in.is_fluid, in.beta, in.offset);
-  const auto& b = with_imposed_gradient(in, dt, p.v, rhs);
+  const auto& b = implicit_rhs<D>(in, dt, nullptr, rhs);
   const auto res = system.solve(b, v_star, in.s.viscous_solver);
   report.viscous_iterations = res.iterations;
   report.viscous_residual = res.residual;

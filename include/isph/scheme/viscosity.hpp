@@ -56,19 +56,29 @@ template <int D>
   return ops::morris_pair<D>(c, f, dv);
 }
 
-/// The right-hand side of an implicit viscous sub-step, v^n + dt a with the imposed pressure
-/// gradient's acceleration a (SchemeSettingsOf::imposed_acceleration) at the fluid particles:
-/// base itself when a = 0, else written into `scratch`.
+/// The right-hand side of an implicit viscous sub-step, written into `out`: v^n + dt (t + a)
+/// at the fluid particles, v^n elsewhere, with `t` an explicit acceleration taken inside
+/// the solve (the transpose term of a variable viscosity; none: null) and a the imposed
+/// pressure gradient's (SchemeSettingsOf::imposed_acceleration).
 template <int D>
-[[nodiscard]] inline const std::vector<Vec<D>>& with_imposed_gradient(const ViscousInputs<D>& in, Real dt,
-                                                                     const std::vector<Vec<D>>& base,
-                                                                     std::vector<Vec<D>>& scratch) {
+inline void fill_implicit_rhs(const ViscousInputs<D>& in, Real dt, const std::vector<Vec<D>>* t,
+                              std::vector<Vec<D>>& out) {
+  const auto& v = in.p.v;
   const Vec<D> a = in.s.imposed_acceleration();
-  if (a.isZero(0.0)) return base;
-  scratch.resize(base.size());
-  const auto n = static_cast<std::int64_t>(base.size());
+  out.resize(v.size());
+  const auto n = static_cast<std::int64_t>(v.size());
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) scratch[i] = in.is_fluid[i] ? Vec<D>(base[i] + dt * a) : base[i];
+  for (std::int64_t i = 0; i < n; ++i)
+    out[i] = in.is_fluid[i] ? Vec<D>(v[i] + dt * ((t ? (*t)[i] : Vec<D>::Zero()) + a)) : v[i];
+}
+
+/// The same right-hand side, or v^n itself when there is nothing to add (no t, a = 0).
+template <int D>
+[[nodiscard]] inline const std::vector<Vec<D>>& implicit_rhs(const ViscousInputs<D>& in, Real dt,
+                                                            const std::vector<Vec<D>>* t,
+                                                            std::vector<Vec<D>>& scratch) {
+  if (!t && in.s.imposed_acceleration().isZero(0.0)) return in.p.v;
+  fill_implicit_rhs(in, dt, t, scratch);
   return scratch;
 }
 
